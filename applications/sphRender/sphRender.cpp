@@ -102,8 +102,11 @@ int main(int argc, char* argv[]) {
                          seconds(s.bvh), "  surface ", seconds(s.surface), "  volume ",
                          seconds(s.volume), "  particles ", seconds(s.particles), "  write ",
                          seconds(s.write), "  ",
-                         formatRate(rays / std::max(1e-9, s.surface + s.volume)), " rays/s  -> ",
-                         r.file.string());
+                         formatRate(rays / std::max(1e-9, s.surface + s.volume)), " rays/s  ",
+                         r.stats.volumeSamples > 0
+                             ? formatRate(double(r.stats.volumeSamples)) + " volume samples  "
+                             : std::string(),
+                         "-> ", r.file.string());
                 total.load += s.load;
                 total.bvh += s.bvh;
                 total.surface += s.surface;

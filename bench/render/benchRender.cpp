@@ -3,12 +3,14 @@
 // low and medium quality, and the density-volume integrator on a 200^3 fog volume, written as
 // a .vdb so that OpenVDB's vdb_render can render the same volume at the same step size.
 //
-// benchRender [OUTDIR [surface|volume|ply|case]]
+// benchRender [OUTDIR [surface|volume|ply|case|water [ROUNDS]|frameVolume [ROUNDS]]]
 //   Default: all three benchmarks (`ply`: reading the 2M-triangle surface as binary PLY with
 //   geometry::PlyReader and through assimp), writing bench.vdb and PNGs to OUTDIR (else the current
 //   directory). `case` writes OUTDIR/damBreakFrame instead: one dam-break-sized frame (the
 //   2M-triangle surface, a 200^3 density grid, 20k whitewater particles, the tank) with a
 //   renderDict, for `sphRender -case OUTDIR/damBreakFrame` to time a whole frame per stage.
+//   `water` times shaded water packets against bare Embree packets, back to back in rounds;
+//   `frameVolume` the frame's volume alone (shadow cache and integration), in rounds.
 
 #include "core/FieldIO.h"
 #include "core/Parallel.h"
@@ -26,6 +28,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <limits>
 #include <string>
@@ -302,7 +305,93 @@ void surfaceBench(const std::filesystem::path& out) {
     }
 }
 
+/// The water rate against bare Embree packets, back to back in rounds: on a shared machine
+/// each round's pair sees about the same load, and the best of each over the rounds is the
+/// least disturbed figure.
+void waterRatio(int rounds) {
+    std::vector<Vec3f> v;
+    std::vector<std::array<int, 3>> tris;
+    std::vector<Vec3f> n;
+    waveSurface(1000, 1015, v, tris, n);
+    std::vector<Vec3f> tv;
+    std::vector<std::array<int, 3>> tt;
+    box({-0.01f, -0.01f, -0.01f}, {4.01f, 3.01f, 1.5f}, tv, tt);
+    const Camera cam =
+        Camera::perspective({5.2f, -2.0f, 2.4f}, {1.8f, 1.5f, 0.2f}, {0, 0, 1}, 45.0f, 1280, 720);
+    Scene bare;
+    bare.addMesh(v, tris, n, bare.addMaterial(Material::diffuse({0.3f, 0.5f, 0.8f})));
+    bare.commit();
+    Scene scene;
+    scene.addMesh(v, tris, n, scene.addMaterial(Material::water(1.333f, {1.2f, 0.35f, 0.25f})));
+    scene.addMesh(tv, tt, {}, scene.addMaterial(Material::diffuse({0.7f, 0.7f, 0.7f})),
+                  Scene::Culling::back);
+    scene.commit();
+    const Environment env;
+    RenderOptions o;
+    o.samples = 4;
+    const Renderer r(scene, env, o);
+    double bestBare = 0.0;
+    double bestWater = 0.0;
+    for (int round = 0; round < rounds; ++round) {
+        bestBare = std::max(bestBare, bareEmbree(bare, cam, env.sunDirection(), true));
+        const double c0 = cpuSeconds();
+        const RenderOutput res = r.render(cam);
+        const double cpu = cpuSeconds() - c0;
+        const double rays =
+            double(res.stats.cameraRays + res.stats.shadowRays + res.stats.secondaryRays);
+        std::printf("  water packets: %.3f s CPU; %.0f rays; %.2f Mrays per CPU second\n", cpu,
+                    rays, rays / cpu / 1e6);
+        bestWater = std::max(bestWater, rays / cpu);
+    }
+    std::printf("water: best %.2f Mrays per CPU second, bare Embree packets best %.2f: %.2fx\n",
+                bestWater / 1e6, bestBare / 1e6, bestBare / bestWater);
+}
+
 std::vector<float> cloud(int N);
+
+/// The volume of the dam-break-sized frame alone (writeCase's 200^3 cloud, its coefficients,
+/// the default sun and sky, the frame's camera, 1280x720, 4 samples): the shadow cache and the
+/// integration, in rounds; the best of each is the least disturbed by other processes.
+void frameVolume(int rounds) {
+    const int N = 200;
+    const auto volume =
+        DensityVolume::fromDense(Vec3f(0.5f, 0.5f, 0.4f), 0.01f, {N, N, N}, cloud(N));
+    VolumeSettings s;
+    s.absorption = Vec3f::Ones();
+    s.scattering = Vec3f::Constant(4.0f);
+    const Environment env;
+    Scene scene;
+    scene.commit();
+    RenderOptions o;
+    o.samples = 4;
+    Renderer r(scene, env, o);
+    r.setVolume(volume.get());
+    const Camera cam =
+        Camera::perspective({5.2f, -2.0f, 2.4f}, {1.8f, 1.5f, 0.2f}, {0, 0, 1}, 45.0f, 1280, 720);
+    double bestPrepare = 1e30;
+    double bestRender = 1e30;
+    long long samples = 0;
+    for (int round = 0; round < rounds; ++round) {
+        const double c0 = cpuSeconds();
+        volume->prepare(s, env);
+        const double c1 = cpuSeconds();
+        const RenderOutput res = r.render(cam);
+        const double c2 = cpuSeconds();
+        samples = res.stats.volumeSamples;
+        std::printf(
+            "  frame volume: prepare %.3f s CPU, render %.3f s CPU (%.3f s wall), %lld samples\n",
+            c1 - c0, c2 - c1, res.stats.seconds, samples);
+        bestPrepare = std::min(bestPrepare, c1 - c0);
+        bestRender = std::min(bestRender, c2 - c1);
+        if (round == 0) {
+            res.image.writePng("frameVolume.png");
+        }
+    }
+    std::printf(
+        "frame volume: best prepare %.3f s CPU, best render %.3f s CPU, %lld samples, %.1f ns per "
+        "sample\n",
+        bestPrepare, bestRender, samples, 1e9 * bestRender / double(std::max(1LL, samples)));
+}
 
 void volumeBench(const std::filesystem::path& out) {
     // A 200^3 cloud: a smooth blob with ripples, density in [0, 1].
@@ -351,8 +440,12 @@ void volumeBench(const std::filesystem::path& out) {
         2.0f * std::atan(std::tan(0.5f * hfov) * 720.0f / 1280.0f) * 180.0f / 3.14159265f;
     const Camera cam =
         Camera::perspective({1.0f, 1.0f, 4.5f}, {1.0f, 1.0f, 1.0f}, {0, 1, 0}, vfov, 1280, 720);
-    for (bool shadows : {true, false}) {
+    for (int run = 0; run < 3; ++run) {
+        // Equal steps (vdb_render's comparison), without shadows, and with lengthened steps
+        // where the medium is thin (the default).
+        const bool shadows = run != 1;
         s.shadows = shadows;
+        s.maxStepFactor = run == 2 ? VolumeSettings().maxStepFactor : 1;
         const double cp = cpuSeconds();
         volume->prepare(s, env);
         if (shadows) {
@@ -367,12 +460,14 @@ void volumeBench(const std::filesystem::path& out) {
         const RenderOutput res = r.render(cam);
         const double cpu = cpuSeconds() - c0;
         std::printf(
-            "  1 sample/pixel, step 1 voxel, shadows %s: prepare %.3f s, render %.3f s wall "
+            "  1 sample/pixel, step 1 voxel%s, shadows %s: prepare %.3f s, render %.3f s wall "
             "(%.3f s CPU), %lld samples, %.1f ns of CPU per sample\n",
-            shadows ? "cached" : "off  ", volume->prepareSeconds(), res.stats.seconds, cpu,
-            (long long)res.stats.volumeSamples, 1e9 * cpu / double(res.stats.volumeSamples));
-        if (shadows) {
-            res.image.writePng(out / "volume.png", {0.0f, 1.0f});
+            run == 2 ? " (up to 4 where thin)" : "", shadows ? "cached" : "off  ",
+            volume->prepareSeconds(), res.stats.seconds, cpu, (long long)res.stats.volumeSamples,
+            1e9 * cpu / double(res.stats.volumeSamples));
+        if (run != 1) {
+            res.image.writePng(out / (run == 0 ? "volume.png" : "volumeAdaptive.png"),
+                               {0.0f, 1.0f});
         }
     }
 }
@@ -512,6 +607,14 @@ int main(int argc, char* argv[]) {
     }
     if (only == "case") {
         writeCase(out / "damBreakFrame");
+        return 0;
+    }
+    if (only == "frameVolume") {
+        frameVolume(argc > 3 ? std::max(1, std::atoi(argv[3])) : 3);
+        return 0;
+    }
+    if (only == "water") {
+        waterRatio(argc > 3 ? std::max(1, std::atoi(argv[3])) : 5);
         return 0;
     }
     if (only.empty() || only == "surface") {

@@ -25,6 +25,11 @@ struct VolumeSettings {
     float cutoff = 0.005f;  ///< stop once the transmittance of every channel is below this
     bool jitter = true;     ///< offset each ray's first step by a random fraction of a step
     bool shadows = true;    ///< attenuate the sun inside the medium (cached per frame)
+    /// Where the medium is thin, the march lengthens its step up to this many times stepSize
+    /// (powers of two), as long as a step's optical depth stays below `thinStepDepth`
+    /// (bounded with the densest voxel of the 24^3 voxels around); 1: every step stepSize.
+    int maxStepFactor = 4;
+    float thinStepDepth = 0.2f;  ///< largest optical depth of a lengthened step
     /// Transmittance-cache cell size in voxels; 0 picks 1, or more so that the cache stays
     /// under 2^24 cells.
     int shadowCellVoxels = 0;
@@ -34,20 +39,27 @@ struct VolumeSettings {
 /// absorption medium with single scattering of the sun (Ihmsen et al. 2014, section 7.4; the
 /// volume rendering equation as in Max 1995, "Optical models for direct volume rendering").
 ///
-/// Along a ray, the radiance is integrated front to back in steps of `stepSize` (jittered),
-/// with the density from OpenVDB's trilinear BoxSampler:
+/// Along a ray, the radiance is integrated front to back in jittered steps of `stepSize`, with
+/// the density trilinear (OpenVDB's BoxSampler):
 ///   L += T * S / sigma_t * (1 - exp(-sigma_t dt)),   T *= exp(-sigma_t dt),
 /// exact for a piecewise-constant medium, with the source
-///   S = rho (emission + scattering (E_sun T_sun(x) / (4 pi) + mean sky radiance)).
-/// Empty space is skipped with OpenVDB's VolumeRayIntersector (leaf-node spans of active
-/// voxels, dilated by one voxel for the trilinear footprint), and the march stops when T drops
-/// below `cutoff`. T_sun, the transmittance toward the sun, is not marched per sample (as
-/// OpenVDB's vdb_render does) but read from a cache built once per frame (`prepare`) by a
-/// slice sweep along the sun's dominant axis: optical depth tau(x) = tau(x') +
-/// dt (rho(x) + rho(x')) / 2 with x' one slice upstream, bilinear within the slice (the
-/// sweep of Kniss et al. 2003 and of slice-based volume shadows). With a cache node per
-/// voxel the cache holds the density too, and the march reads both from it (dense, one
-/// trilinear stencil; for grey media the cached value is T_sun itself) instead of the tree.
+///   S = rho (emission + scattering (E_sun T_sun(x) / (4 pi) + mean sky radiance)),
+/// and the march stops when T drops below `cutoff`. T_sun, the transmittance toward the sun, is
+/// not marched per sample (as OpenVDB's vdb_render does) but read from a cache built once per
+/// frame (`prepare`) by a slice sweep along the sun's dominant axis: optical depth tau(x) =
+/// tau(x') + dt (rho(x) + rho(x')) / 2 with x' one slice upstream, bilinear within the slice (the
+/// sweep of Kniss et al. 2003 and of slice-based volume shadows).
+///
+/// Grids up to 2^24 voxels in their box (the cache then has a node per voxel) are marched through
+/// a dense per-frame copy: density and T_sun (for grey media; else tau) interleaved per voxel, so
+/// a step is one trilinear stencil, with empty space left by bricks of 8^3 voxels, a whole cube of
+/// empty bricks at a time (a distance map over the bricks: Cohen and Sheffer 1994, "proximity
+/// clouds"). Where the medium is thin the step lengthens to up to `maxStepFactor` steps, while
+/// its optical depth (bounded by the densest voxel of the brick and its neighbours) stays below
+/// `thinStepDepth`; each lengthened step is sampled at the same jitter fraction of its length,
+/// so the optical depth stays an unbiased estimate. Larger grids use the tree and OpenVDB's
+/// VolumeRayIntersector (leaf-node spans of active voxels, dilated by one voxel for the
+/// trilinear footprint) with steps of `stepSize`.
 ///
 /// The only translation unit that includes OpenVDB for volumes is DensityVolume.cpp.
 class DensityVolume {

@@ -1,6 +1,7 @@
 #include "render/Image.h"
 
 #include "core/Error.h"
+#include "core/Parallel.h"
 
 #include <ImfArray.h>
 #include <ImfRgbaFile.h>
@@ -109,15 +110,20 @@ void Image::writePng(const fs::path& file, const ToneMap& toneMap, bool withAlph
     const bool alpha = withAlpha && hasAlpha();
     const int channels = alpha ? 4 : 3;
     std::vector<png_byte> data(std::size_t(width_) * height_ * channels);
-    for (std::size_t i = 0; i < pixels_.size(); ++i) {
-        for (int c = 0; c < 3; ++c) {
-            data[i * channels + c] = png_byte(std::lround(255.0f * toneMap.encode(pixels_[i][c])));
+    // Rows in parallel: the tone curve's power per channel is most of the write stage.
+    parallelFor(0, height_, [&](std::int64_t y) {
+        const std::size_t end = std::size_t(y + 1) * width_;
+        for (std::size_t i = std::size_t(y) * width_; i < end; ++i) {
+            for (int c = 0; c < 3; ++c) {
+                data[i * channels + c] =
+                    png_byte(std::lround(255.0f * toneMap.encode(pixels_[i][c])));
+            }
+            if (alpha) {
+                data[i * channels + 3] =
+                    png_byte(std::lround(255.0f * std::clamp(alpha_[i], 0.0f, 1.0f)));
+            }
         }
-        if (alpha) {
-            data[i * channels + 3] =
-                png_byte(std::lround(255.0f * std::clamp(alpha_[i], 0.0f, 1.0f)));
-        }
-    }
+    });
     auto job = std::make_unique<PngWriteJob>();
     job->width = png_uint_32(width_);
     job->height = png_uint_32(height_);

@@ -266,6 +266,12 @@ RenderSettings RenderSettings::read(const Dictionary& dict) {
         v.shadows = d->getOrDefault<bool>("shadows", v.shadows);
         v.shadowCellVoxels = d->getCheckOrDefault<int>("shadowCellVoxels", 0, nonNegative,
                                                        "an integer >= 0 (0: automatic)");
+        v.maxStepFactor = d->getCheckOrDefault<int>(
+            "maxStepFactor", v.maxStepFactor, [](int f) { return f >= 1 && f <= 64; },
+            "an integer in [1, 64] (1: every step stepSize)");
+        v.thinStepDepth = d->getCheckOrDefault<float>(
+            "thinStepDepth", v.thinStepDepth, [](float t) { return t > 0.0f; },
+            "an optical depth > 0");
     }
     if (const Dictionary* d = dict.findDict("levelSet")) {
         s.levelSet.grid = d->getOrDefault<std::string>("grid", s.levelSet.grid);

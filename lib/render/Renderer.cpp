@@ -96,26 +96,58 @@ Vec3f expNeg(const Vec3f& sigma, float d) {
     return Vec3f(std::exp(-sigma.x() * d), std::exp(-sigma.y() * d), std::exp(-sigma.z() * d));
 }
 
-/// Position of sample s of n inside the unit pixel: a jittered grid when n is a square, else
-/// n-rooks (Shirley 1991), both stratified in x and in y.
-void samplePosition(int s, int n, Rng& rng, bool jitter, float& dx, float& dy) {
-    if (!jitter) {
-        dx = dy = 0.5f;
-        return;
+/// Where the samples of a pixel go: a jittered sqrt(n) x sqrt(n) grid when n is a square, else
+/// n-rooks (Shirley 1991) with row s in column (s * k) mod n, k coprime to n (a fixed
+/// Latin-square shuffle); both stratified in x and in y. Set up once per tile, not per ray.
+struct SamplePattern {
+    int n = 1;
+    int side = 0;  ///< grid side, 0: n-rooks
+    int k = 1;
+    explicit SamplePattern(int count) : n(count) {
+        const int m = int(std::lround(std::sqrt(float(n))));
+        if (m * m == n) {
+            side = m;
+            return;
+        }
+        k = std::max(1, int(std::lround(0.618f * float(n))));
+        while (std::gcd(k, n) != 1) {
+            ++k;
+        }
     }
-    const int m = int(std::lround(std::sqrt(float(n))));
-    if (m * m == n) {
-        dx = (float(s % m) + rng.uniform()) / float(m);
-        dy = (float(s / m) + rng.uniform()) / float(m);
-        return;
+    /// Position of sample s inside the unit pixel.
+    void position(int s, Rng& rng, bool jitter, float& dx, float& dy) const {
+        if (!jitter) {
+            dx = dy = 0.5f;
+        } else if (side > 0) {
+            dx = (float(s % side) + rng.uniform()) / float(side);
+            dy = (float(s / side) + rng.uniform()) / float(side);
+        } else {
+            dx = (float((s * k) % n) + rng.uniform()) / float(n);
+            dy = (float(s) + rng.uniform()) / float(n);
+        }
     }
-    // Row s gets column (s * k) mod n with k coprime to n: a fixed Latin-square shuffle.
-    int k = std::max(1, int(std::lround(0.618f * float(n))));
-    while (std::gcd(k, n) != 1) {
-        ++k;
+};
+
+/// The cosine of the half vector below which a normalised Blinn-Phong lobe of exponent s is
+/// under minLobe: (s + 8) / (8 pi) c^s <= minLobe once s ln c <= ln(8 pi minLobe / (s + 8)),
+/// and ln c <= c - 1, so every c <= 1 + ln(8 pi minLobe / (s + 8)) / s qualifies. Skips the
+/// power for most water hits (c < 0.986 for water's s = 800).
+float lobeCutoff(float shininess) {
+    if (shininess <= 0.0f) {
+        return -1.0f;
     }
-    dx = (float((s * k) % n) + rng.uniform()) / float(n);
-    dy = (float(s) + rng.uniform()) / float(n);
+    const float c = 8.0f * std::numbers::pi_v<float> * minLobe / (shininess + 8.0f);
+    return c >= 1.0f ? -1.0f : 1.0f + std::log(c) / shininess;
+}
+
+/// blinnPhong, or 0 where it is known to be below minLobe (cosH <= cutoff).
+float waterLobe(const Vec3f& nf, const Vec3f& l, const Vec3f& dir, float shininess, float cutoff) {
+    const Vec3f hv = (l - dir).normalized();
+    const float cosH = std::max(0.0f, nf.dot(hv));
+    if (cosH <= cutoff) {
+        return 0.0f;
+    }
+    return (shininess + 8.0f) / (8.0f * std::numbers::pi_v<float>)*std::pow(cosH, shininess);
 }
 
 }  // namespace
@@ -150,6 +182,9 @@ Renderer::Renderer(const Scene& scene, const Environment& environment, const Ren
     options_.samples = std::max(1, options_.samples);
     options_.maxBounces = std::max(0, options_.maxBounces);
     options_.tileSize = std::max(packetSide, options_.tileSize / packetSide * packetSide);
+    for (std::size_t m = 0; m < scene_.materialCount(); ++m) {
+        lobeCut_.push_back(lobeCutoff(scene_.material(int(m)).shininess));
+    }
     const auto& b = scene_.bounds();
     if (!b.empty()) {
         epsilon_ =
@@ -394,7 +429,7 @@ Vec3f Renderer::shade(const Hit& h,
         L += (1.0f - F) * Lt;
     }
     if (entering) {
-        const float lobe = blinnPhong(nf, l, dir, m.shininess);
+        const float lobe = waterLobe(nf, l, dir, m.shininess, lobeCut(h.material));
         if (lobe > minLobe) {
             L += highlight(lobe, 0.02f, sunTerm(nf));
         }
@@ -415,6 +450,7 @@ void Renderer::renderTile(
     const float invN = 1.0f / float(n);
     const Vec3f& l = environment_.sunDirection();
     const bool sunShadows = environment_.sun().shadows;
+    const SamplePattern pattern(n);
 
     for (int by = y0; by < y1; by += packetSide) {
         for (int bx = x0; bx < x1; bx += packetSide) {
@@ -457,7 +493,7 @@ void Renderer::renderTile(
                     rngs[i] = Rng(pixel * 0x9E3779B97F4A7C15ULL + std::uint64_t(s), options_.seed);
                     float dx = 0.5f;
                     float dy = 0.5f;
-                    samplePosition(s, n, rngs[i], options_.jitter, dx, dy);
+                    pattern.position(s, rngs[i], options_.jitter, dx, dy);
                     camera.generateRay(float(px) + dx, float(py) + dy, org[i], dir[i]);
                     vrow[i] = (float(py) + dy) / float(H);
                     rh.ray.org_x[i] = org[i].x();
@@ -580,7 +616,8 @@ void Renderer::renderTile(
                                 continue;  // exiting water: no highlight, no shadow ray
                             }
                             nf = h.n.dot(dir[i]) < 0.0f ? h.n : h.ng;
-                            if (blinnPhong(nf, l, dir[i], m.shininess) <= minLobe) {
+                            if (waterLobe(nf, l, dir[i], m.shininess, lobeCut(h.material)) <=
+                                minLobe) {
                                 visibility[i] = 0;  // no highlight to shadow
                                 continue;
                             }

@@ -118,6 +118,10 @@ private:
     const LevelSetSurface* levelSet_ = nullptr;
     int levelSetMaterial_ = 0;
     float epsilon_ = 1e-5f;
+    std::vector<float> lobeCut_;  ///< per material: see lobeCutoff in Renderer.cpp
+    float lobeCut(int material) const {
+        return std::size_t(material) < lobeCut_.size() ? lobeCut_[std::size_t(material)] : -1.0f;
+    }
 };
 
 }  // namespace spindrift::render

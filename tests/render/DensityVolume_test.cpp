@@ -244,6 +244,102 @@ TEST(DensityVolume, SkipsEmptySpaceAndStopsWhenOpaque) {
     EXPECT_EQ(samples, before);  // a surface in front of the volume: nothing to integrate
 }
 
+TEST(DensityVolume, EmptyBricksAreSkippedWithoutChangingTheIntegral) {
+    // Two cubes of density 16 voxels apart in a 64^3 grid: a ray through both crosses empty
+    // bricks between them (and around them), which the march leaves without sampling. The
+    // result must equal a step-by-step reference over the whole ray from the public point
+    // queries, with every lattice point sampled.
+    const int N = 64;
+    std::vector<float> v(std::size_t(N) * N * N, 0.0f);
+    for (int k = 0; k < N; ++k) {
+        for (int j = 20; j < 28; ++j) {
+            for (int i = 20; i < 28; ++i) {
+                if ((k >= 4 && k < 12) || (k >= 44 && k < 52)) {
+                    v[std::size_t(i) + N * (j + std::size_t(N) * k)] = 0.5f + 0.01f * float(k % 7);
+                }
+            }
+        }
+    }
+    // A 64^3 box of empty voxels around the cubes: a corner voxel keeps it that large.
+    v[std::size_t(N) * N * N - 1] = 1e-3f;
+    const auto volume = DensityVolume::fromDense(Vec3f::Zero(), h, {N, N, N}, v);
+    VolumeSettings s;
+    s.absorption = Vec3f(3, 3, 3);
+    s.scattering = Vec3f(1, 1, 1);
+    s.jitter = false;
+    s.maxStepFactor = 1;
+    Environment::Sky sky;
+    sky.zenith = sky.horizon = sky.ground = Vec3f::Zero();
+    Environment::Sun sun;
+    sun.direction = Vec3f(0.2f, 0.1f, 1.0f);
+    sun.colour = Vec3f::Ones();
+    const Environment env(sky, sun, {});
+    volume->prepare(s, env);
+    const Vec3f o(24.3f * h, 23.8f * h, 70.0f * h);
+    const Vec3f d = Vec3f(0.01f, 0.02f, -1.0f).normalized();
+    const float tMax = 75.0f * h;
+    Vec3f L;
+    Vec3f T;
+    std::int64_t samples = 0;
+    volume->integrate(o, d, tMax, 0.5f, L, T, samples);
+    const float sigmaT = 4.0f;
+    const float sunSource = 1.0f * sun.intensity / (4.0f * std::numbers::pi_v<float>);
+    float Lref = 0.0f;
+    float Tref = 1.0f;
+    int lattice = 0;
+    for (int k = 0; (float(k) + 0.5f) * h <= tMax; ++k) {
+        const Vec3f p = o + ((float(k) + 0.5f) * h) * d;
+        ++lattice;
+        const float rho = volume->density(p);
+        if (rho <= 0.0f) {
+            continue;
+        }
+        const float stepT = std::exp(-sigmaT * rho * h);
+        Lref += Tref * sunSource * volume->sunTransmittance(p).x() * (1.0f - stepT) / sigmaT;
+        Tref *= stepT;
+    }
+    ASSERT_LT(Tref, 0.9f);                   // the ray crosses both cubes
+    EXPECT_NEAR(T.x(), Tref, 1e-4f);         // the same densities, rounding only
+    EXPECT_NEAR(L.x(), Lref, 5e-3f * Lref);  // as in the step-by-step test above
+    // Two cubes of 8 voxels plus their trilinear ramps and the brick around them: at most
+    // 2 x 24 samples of the ~70 lattice points in the box.
+    EXPECT_LT(samples, 48);
+    EXPECT_GT(lattice, 60);
+}
+
+TEST(DensityVolume, LongerStepsInAThinMediumKeepTheSlabTransmittance) {
+    // A thin slab (optical depth 0.2 over its 10 voxels): steps of a voxel have depth 0.02,
+    // so the march may take steps of 4 voxels (depth 0.08 < thinStepDepth 0.2) and must still
+    // transmit exp(-sigma L) within the 1%, with about a quarter of the samples.
+    const auto volume = slab();
+    const float L = 10 * h;
+    VolumeSettings s;
+    s.absorption = Vec3f(1, 1, 1);
+    s.scattering.setZero();
+    const Vec3f dir(0.0f, 0.0f, -1.0f);
+    std::int64_t counts[2] = {0, 0};
+    for (int run = 0; run < 2; ++run) {
+        s.maxStepFactor = run == 0 ? 1 : 4;
+        volume->prepare(s, uniformWhite());
+        float Tsum = 0.0f;
+        const int rays = 64;
+        for (int k = 0; k < rays; ++k) {
+            Vec3f Lr;
+            Vec3f Tr;
+            const Vec3f origin(0.3f + 0.003f * float(k), 0.4f, 0.7f);
+            volume->integrate(origin, dir, 10.0f, (float(k) + 0.5f) / float(rays), Lr, Tr,
+                              counts[run]);
+            Tsum += Tr.x();
+        }
+        const float expected = std::exp(-1.0f * L);
+        EXPECT_NEAR(Tsum / rays, expected, 0.01f * expected) << "maxStepFactor " << s.maxStepFactor;
+    }
+    // 4x longer steps through a 12-node box: 4 samples a ray instead of 11 (the steps at the
+    // ends of the box shorten), so well under half.
+    EXPECT_LT(2 * counts[1], counts[0]);
+    EXPECT_GT(counts[1], 0);
+}
+
 TEST(DensityVolume, VdbRoundTripAndErrors) {
     test::TestDir dir;
     const auto volume = slab();

@@ -62,7 +62,8 @@ geometry { files (tank.stl); culling front; castShadows no;
            material { type diffuse; colour (0.5 0.5 0.5); } }
 boundary { names (tank paddle); culling none; castShadows no; material { type diffuse; } }
 volume { grid smoke; absorption (1 1 1); scattering (2 2 2); emission (0.1 0 0); stepSize 0.01;
-         cutoff 0.01; jitter no; shadows no; shadowCellVoxels 2; }
+         cutoff 0.01; jitter no; shadows no; shadowCellVoxels 2; maxStepFactor 8;
+         thinStepDepth 0.3; }
 levelSet { grid phi; material { type glossy; colour (1 0 0); specular 0.1; shininess 20; } }
 particles { set fluid; field p; radius 0.01; shape disc; colourMap coolWarm; range (0 100);
             legend no; }
@@ -100,6 +101,8 @@ views
     EXPECT_EQ(s.volume.grid, "smoke");
     EXPECT_FLOAT_EQ(s.volume.settings.stepSize, 0.01f);
     EXPECT_EQ(s.volume.settings.shadowCellVoxels, 2);
+    EXPECT_EQ(s.volume.settings.maxStepFactor, 8);
+    EXPECT_FLOAT_EQ(s.volume.settings.thinStepDepth, 0.3f);
     EXPECT_EQ(s.levelSet.material.type, Material::Type::glossy);
     EXPECT_EQ(s.particles.shape, Scene::Kind::discs);
     ASSERT_TRUE(s.particles.range.has_value());
