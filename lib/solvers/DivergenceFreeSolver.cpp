@@ -58,31 +58,13 @@ DivergenceFreeSolver::DivergenceFreeSolver(const Dictionary& d, const FluidSyste
 template <class K>
 void DivergenceFreeSolver::prepare(const K& k, FluidSystem& system) {
     auto& fluid = system.fluid();
-    const auto& boundary = system.boundary();
-    const auto& x = fluid.positions();
-    const Real *X = x.x(), *Y = x.y(), *Z = x.z();
-    const auto& u = fluid.vector("U");
-    const Real *UX = u.x(), *UY = u.y(), *UZ = u.z();
+    const PairView pv = system.pairs();
     Real* rho = fluid.scalar("rho").data();
-    const auto& fl = system.search().fluidNeighbours();
-    const std::int64_t* fo = fl.offsets().data();
-    const Index* fi = fl.indices().data();
-    const bool coupled = system.boundaryCoupled();
-    const auto& bl = system.search().boundaryNeighbours();
-    const std::int64_t* bo = coupled ? bl.offsets().data() : nullptr;
-    const Index* bi = coupled ? bl.indices().data() : nullptr;
-    const auto& bx = boundary.positions();
-    const Real *BX = bx.x(), *BY = bx.y(), *BZ = bx.z();
-    const Real* psi = coupled ? boundary.scalar("psi").data() : nullptr;
-    const sph::VectorField* bu = coupled ? &boundary.vector("U") : nullptr;
-    const Real* BUX = coupled ? bu->x() : nullptr;
-    const Real* BUY = coupled ? bu->y() : nullptr;
-    const Real* BUZ = coupled ? bu->z() : nullptr;
-    const Real m = system.mass();
+    const Real m = pv.mass;
     const Real w0 = k.W0();
     const Real floor = Real(0.25) * system.latticeGradientSum();
     const std::size_t n = fluid.size();
-    gradients_.resize(3 * fl.indices().size());
+    gradients_.resize(3 * system.search().fluidNeighbours().indices().size());
     sumGrad_.resize(n);
     wallRate_.resize(n);
     alpha_.resize(n);
@@ -93,44 +75,42 @@ void DivergenceFreeSolver::prepare(const K& k, FluidSystem& system) {
     Real* G = gradients_.data();
     Real *SX = sumGrad_.x(), *SY = sumGrad_.y(), *SZ = sumGrad_.z();
     parallelFor(0, system.size(), [&](std::int64_t i) {
-        const Real xi = X[i], yi = Y[i], zi = Z[i];
-        const Real ui = UX[i], vi = UY[i], wi = UZ[i];
+        const Real ui = pv.UX[i], vi = pv.UY[i], wi = pv.UZ[i];
         Real w = w0;                  // sum_j W_ij, j = i included
         Real ax = 0, ay = 0, az = 0;  // sum_j m grad W_ij
         Real sq = 0;                  // sum_j |m grad W_ij|^2
         Real div = 0;                 // sum_j m (v_i - v_j) . grad W_ij
-        for (std::int64_t s = fo[i]; s < fo[i + 1]; ++s) {
-            const Index j = fi[s];
-            const Real dx = xi - X[j], dy = yi - Y[j], dz = zi - Z[j];
-            const Real r = std::sqrt(dx * dx + dy * dy + dz * dz);
+        pv.forFluid(i, [&](const NeighbourPair& ij) {
+            const Index j = ij.j;
+            const Real r = ij.r();
             w += k.W(r);
             const Real f = m * k.gradFactor(r);
-            const Real gx = f * dx, gy = f * dy, gz = f * dz;
-            G[3 * s] = gx;
-            G[3 * s + 1] = gy;
-            G[3 * s + 2] = gz;
+            const Real gx = f * ij.dx, gy = f * ij.dy, gz = f * ij.dz;
+            Real* g = G + 3 * ij.slot;
+            g[0] = gx;
+            g[1] = gy;
+            g[2] = gz;
             ax += gx;
             ay += gy;
             az += gz;
             sq += gx * gx + gy * gy + gz * gz;
-            div += (ui - UX[j]) * gx + (vi - UY[j]) * gy + (wi - UZ[j]) * gz;
-        }
+            div += (ui - pv.UX[j]) * gx + (vi - pv.UY[j]) * gy + (wi - pv.UZ[j]) * gz;
+        });
         Real density = m * w;
         Real bx_ = 0, by_ = 0, bz_ = 0;  // sum_b psi_b grad W_ib
         Real wall = 0;                   // sum_b psi_b v_b . grad W_ib
-        if (coupled) {
-            for (std::int64_t s = bo[i]; s < bo[i + 1]; ++s) {
-                const Index b = bi[s];
-                const Real dx = xi - BX[b], dy = yi - BY[b], dz = zi - BZ[b];
-                const Real r = std::sqrt(dx * dx + dy * dy + dz * dz);
-                density += psi[b] * k.W(r);
-                const Real f = psi[b] * k.gradFactor(r);
-                const Real gx = f * dx, gy = f * dy, gz = f * dz;
+        if (pv.coupled) {
+            pv.forWalls(i, [&](const NeighbourPair& ib) {
+                const Index b = ib.j;
+                const Real r = ib.r();
+                density += pv.psi[b] * k.W(r);
+                const Real f = pv.psi[b] * k.gradFactor(r);
+                const Real gx = f * ib.dx, gy = f * ib.dy, gz = f * ib.dz;
                 bx_ += gx;
                 by_ += gy;
                 bz_ += gz;
-                wall += BUX[b] * gx + BUY[b] * gy + BUZ[b] * gz;
-            }
+                wall += pv.BUX[b] * gx + pv.BUY[b] * gy + pv.BUZ[b] * gz;
+            });
         }
         const Real sx = ax + bx_, sy = ay + by_, sz = az + bz_;
         SX[i] = sx;
@@ -153,14 +133,10 @@ void DivergenceFreeSolver::prepare(const K& k, FluidSystem& system) {
 
 template <bool Predicted>
 void DivergenceFreeSolver::densityRates(const FluidSystem& system, Real dt) {
-    const auto& fluid = system.fluid();
-    const auto& u = fluid.vector("U");
-    const Real *UX = u.x(), *UY = u.y(), *UZ = u.z();
-    const auto& a = fluid.vector("a");
+    const PairView pv = system.pairs();
+    const Real *UX = pv.UX, *UY = pv.UY, *UZ = pv.UZ;
+    const auto& a = system.fluid().vector("a");
     const Real *AX = a.x(), *AY = a.y(), *AZ = a.z();
-    const auto& fl = system.search().fluidNeighbours();
-    const std::int64_t* fo = fl.offsets().data();
-    const Index* fi = fl.indices().data();
     const Real* G = gradients_.data();
     const Real *SX = sumGrad_.x(), *SY = sumGrad_.y(), *SZ = sumGrad_.z();
     // Predicted: the velocities v* + dt a_p of the density solve, formed on the fly.
@@ -169,11 +145,10 @@ void DivergenceFreeSolver::densityRates(const FluidSystem& system, Real dt) {
         // D rho_i / Dt = sum_j m (v_i - v_j) . grad W_ij + sum_b psi_b (v_i - v_b) . grad
         // W_ib = v_i . sumGrad_i - sum_j v_j . m grad W_ij - wallRate_i.
         Real sum = 0;
-        for (std::int64_t s = fo[i]; s < fo[i + 1]; ++s) {
-            const Index j = fi[s];
+        pv.forFluidSlots(i, [&](std::int64_t s, Index j) {
             sum += (UX[j] + h * AX[j]) * G[3 * s] + (UY[j] + h * AY[j]) * G[3 * s + 1] +
                    (UZ[j] + h * AZ[j]) * G[3 * s + 2];
-        }
+        });
         rate_[i] = (UX[i] + h * AX[i]) * SX[i] + (UY[i] + h * AY[i]) * SY[i] +
                    (UZ[i] + h * AZ[i]) * SZ[i] - sum - wallRate_[i];
     });
@@ -186,9 +161,7 @@ void DivergenceFreeSolver::correctVelocities(FluidSystem& system, Real dt) {
     // else into the velocities.
     auto& target = Predicted ? fluid.vector("a") : fluid.vector("U");
     Real *TX = target.x(), *TY = target.y(), *TZ = target.z();
-    const auto& fl = system.search().fluidNeighbours();
-    const std::int64_t* fo = fl.offsets().data();
-    const Index* fi = fl.indices().data();
+    const PairView pv = system.pairs();
     const Real* G = gradients_.data();
     const Real* q = q_.data();
     const Real *SX = sumGrad_.x(), *SY = sumGrad_.y(), *SZ = sumGrad_.z();
@@ -197,12 +170,12 @@ void DivergenceFreeSolver::correctVelocities(FluidSystem& system, Real dt) {
         // dv_i = -dt (sum_j m (q_i + q_j) grad W_ij + sum_b psi_b q_i grad W_ib), q =
         // kappa / rho (eqs. 9 and 14 [BK17]).
         Real sx = 0, sy = 0, sz = 0;
-        for (std::int64_t s = fo[i]; s < fo[i + 1]; ++s) {
-            const Real c = q[fi[s]];
+        pv.forFluidSlots(i, [&](std::int64_t s, Index j) {
+            const Real c = q[j];
             sx += c * G[3 * s];
             sy += c * G[3 * s + 1];
             sz += c * G[3 * s + 2];
-        }
+        });
         const Real qi = q[i];
         TX[i] -= scale * (qi * SX[i] + sx);
         TY[i] -= scale * (qi * SY[i] + sy);

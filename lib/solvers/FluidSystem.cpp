@@ -246,42 +246,9 @@ void FluidSystem::placeBoundaries(double t) {
 
 template <class K>
 void FluidSystem::densities(const K& k, std::vector<Real>& rho) const {
-    const auto& x = fluid_.positions();
-    const Real* X = x.x();
-    const Real* Y = x.y();
-    const Real* Z = x.z();
-    const auto& fl = search_.fluidNeighbours();
-    const std::int64_t* fo = fl.offsets().data();
-    const Index* fi = fl.indices().data();
-    const bool coupled = boundaryCoupled();
-    const auto& bl = search_.boundaryNeighbours();
-    const std::int64_t* bo = coupled ? bl.offsets().data() : nullptr;
-    const Index* bi = coupled ? bl.indices().data() : nullptr;
-    const Real* BX = boundary_.positions().x();
-    const Real* BY = boundary_.positions().y();
-    const Real* BZ = boundary_.positions().z();
-    const Real* psi = coupled ? boundary_.scalar("psi").data() : nullptr;
-    const Real m = mass();
-    const Real w0 = k.W0();
+    const PairView pv = pairs();
     rho.resize(fluid_.size());
-    parallelFor(0, size(), [&](std::int64_t i) {
-        const Real xi = X[i], yi = Y[i], zi = Z[i];
-        Real sum = w0;
-        for (std::int64_t s = fo[i]; s < fo[i + 1]; ++s) {
-            const Index j = fi[s];
-            const Real dx = xi - X[j], dy = yi - Y[j], dz = zi - Z[j];
-            sum += k.W(std::sqrt(dx * dx + dy * dy + dz * dz));
-        }
-        Real value = m * sum;
-        if (coupled) {
-            for (std::int64_t s = bo[i]; s < bo[i + 1]; ++s) {
-                const Index b = bi[s];
-                const Real dx = xi - BX[b], dy = yi - BY[b], dz = zi - BZ[b];
-                value += psi[b] * k.W(std::sqrt(dx * dx + dy * dy + dz * dz));
-            }
-        }
-        rho[i] = value;
-    });
+    parallelFor(0, size(), [&](std::int64_t i) { rho[i] = pv.density(i, k); });
 }
 
 void FluidSystem::computeDensities(std::vector<Real>& rho) const {
@@ -293,32 +260,15 @@ void FluidSystem::accelerations(const K& k,
                                 const std::vector<Real>& rho,
                                 const std::vector<Real>* p,
                                 sph::VectorField& a) const {
-    const auto& x = fluid_.positions();
-    const auto& u = fluid_.vector("U");
-    const Real *X = x.x(), *Y = x.y(), *Z = x.z();
-    const Real *UX = u.x(), *UY = u.y(), *UZ = u.z();
-    const auto& fl = search_.fluidNeighbours();
-    const std::int64_t* fo = fl.offsets().data();
-    const Index* fi = fl.indices().data();
-    const bool walls = !boundary_.empty();
-    const auto& bl = search_.boundaryNeighbours();
-    const std::int64_t* bo = walls ? bl.offsets().data() : nullptr;
-    const Index* bi = walls ? bl.indices().data() : nullptr;
-    const auto& bx = boundary_.positions();
-    const Real *BX = bx.x(), *BY = bx.y(), *BZ = bx.z();
-    const Real* BV = walls ? boundary_.scalar("volume").data() : nullptr;
-    const Real* psi = walls ? boundary_.scalar("psi").data() : nullptr;
-    const sph::VectorField* bu = walls ? &boundary_.vector("U") : nullptr;
-    const Real *BUX = walls ? bu->x() : nullptr, *BUY = walls ? bu->y() : nullptr,
-               *BUZ = walls ? bu->z() : nullptr;
+    const PairView pv = pairs();
     const Real m = mass();
     const Real h = k.h();
     const Real eps = Real(0.01) * h * h;
     const Real nuFluid = settings_.viscosity ? kViscosityFactor * Real(settings_.nu) : 0;
     const Real nuWall = settings_.viscosity ? kViscosityFactor * Real(settings_.boundaryNu) : 0;
-    const bool coupled = boundaryCoupled();
+    const bool coupled = pv.coupled;
     const bool friction = coupled && nuWall > 0;
-    const bool penalty = walls && settings_.boundary == BoundaryHandling::penalty;
+    const bool penalty = pv.walls && settings_.boundary == BoundaryHandling::penalty;
     const Real r0 = static_cast<Real>(settings_.penaltyR0);
     const Real D = static_cast<Real>(settings_.penaltyD);
     const Real p1 = static_cast<Real>(settings_.penaltyP1);
@@ -336,8 +286,7 @@ void FluidSystem::accelerations(const K& k,
     a.resize(fluid_.size());
     Real *AX = a.x(), *AY = a.y(), *AZ = a.z();
     parallelFor(0, n, [&](std::int64_t i) {
-        const Real xi = X[i], yi = Y[i], zi = Z[i];
-        const Real ui = UX[i], vi = UY[i], wi = UZ[i];
+        const Real ui = pv.UX[i], vi = pv.UY[i], wi = pv.UZ[i];
         Real ax = g.x(), ay = g.y(), az = g.z();
         Real qi = 0;
         if constexpr (WithPressure) {
@@ -346,20 +295,19 @@ void FluidSystem::accelerations(const K& k,
         if (nuFluid > 0 || WithPressure) {
             // Per pair one kernel gradient serves viscosity (eq. 8) and pressure (eq. 6).
             Real sx = 0, sy = 0, sz = 0;
-            for (std::int64_t s = fo[i]; s < fo[i + 1]; ++s) {
-                const Index j = fi[s];
-                const Real dx = xi - X[j], dy = yi - Y[j], dz = zi - Z[j];
-                const Real r2 = dx * dx + dy * dy + dz * dz;
-                const Real vx = ui - UX[j], vy = vi - UY[j], vz = wi - UZ[j];
-                Real f = nuFluid * (m / rho[j]) * (vx * dx + vy * dy + vz * dz) / (r2 + eps);
+            pv.forFluid(i, [&](const NeighbourPair& ij) {
+                const Index j = ij.j;
+                const Real vx = ui - pv.UX[j], vy = vi - pv.UY[j], vz = wi - pv.UZ[j];
+                Real f =
+                    nuFluid * (m / rho[j]) * (vx * ij.dx + vy * ij.dy + vz * ij.dz) / (ij.r2 + eps);
                 if constexpr (WithPressure) {
                     f -= m * (qi + q[j]);
                 }
-                f *= k.gradFactor(std::sqrt(r2));
-                sx += f * dx;
-                sy += f * dy;
-                sz += f * dz;
-            }
+                f *= k.gradFactor(ij.r());
+                sx += f * ij.dx;
+                sy += f * ij.dy;
+                sz += f * ij.dz;
+            });
             ax += sx;
             ay += sy;
             az += sz;
@@ -368,39 +316,35 @@ void FluidSystem::accelerations(const K& k,
             // Walls: friction towards their velocity, and the mirrored pressure (p_b = p_i,
             // rho_b = rho_i: both terms of the symmetric sum are p_i / rho_i^2).
             Real sx = 0, sy = 0, sz = 0;
-            for (std::int64_t s = bo[i]; s < bo[i + 1]; ++s) {
-                const Index b = bi[s];
-                const Real dx = xi - BX[b], dy = yi - BY[b], dz = zi - BZ[b];
-                const Real r2 = dx * dx + dy * dy + dz * dz;
-                const Real vx = ui - BUX[b], vy = vi - BUY[b], vz = wi - BUZ[b];
-                Real f = nuWall * BV[b] * (vx * dx + vy * dy + vz * dz) / (r2 + eps);
+            pv.forWalls(i, [&](const NeighbourPair& ib) {
+                const Index b = ib.j;
+                const Real vx = ui - pv.BUX[b], vy = vi - pv.BUY[b], vz = wi - pv.BUZ[b];
+                Real f =
+                    nuWall * pv.volume[b] * (vx * ib.dx + vy * ib.dy + vz * ib.dz) / (ib.r2 + eps);
                 if constexpr (WithPressure) {
-                    f -= 2 * qi * psi[b];
+                    f -= 2 * qi * pv.psi[b];
                 }
-                f *= k.gradFactor(std::sqrt(r2));
-                sx += f * dx;
-                sy += f * dy;
-                sz += f * dz;
-            }
+                f *= k.gradFactor(ib.r());
+                sx += f * ib.dx;
+                sy += f * ib.dy;
+                sz += f * ib.dz;
+            });
             ax += sx;
             ay += sy;
             az += sz;
         }
         if (penalty) {
             // Monaghan (1994): D ((r0/r)^p1 - (r0/r)^p2) x_ib / r^2 for r < r0.
-            for (std::int64_t s = bo[i]; s < bo[i + 1]; ++s) {
-                const Index b = bi[s];
-                const Real dx = xi - BX[b], dy = yi - BY[b], dz = zi - BZ[b];
-                const Real r2 = dx * dx + dy * dy + dz * dz;
-                if (r2 >= r0 * r0 || r2 <= 0) {
-                    continue;
+            pv.forWalls(i, [&](const NeighbourPair& ib) {
+                if (ib.r2 >= r0 * r0 || ib.r2 <= 0) {
+                    return;
                 }
-                const Real ratio = r0 / std::sqrt(r2);
-                const Real f = D * (std::pow(ratio, p1) - std::pow(ratio, p2)) / r2;
-                ax += f * dx;
-                ay += f * dy;
-                az += f * dz;
-            }
+                const Real ratio = r0 / ib.r();
+                const Real f = D * (std::pow(ratio, p1) - std::pow(ratio, p2)) / ib.r2;
+                ax += f * ib.dx;
+                ay += f * ib.dy;
+                az += f * ib.dz;
+            });
         }
         AX[i] = ax;
         AY[i] = ay;
@@ -442,23 +386,40 @@ models::FluidView FluidSystem::view() const {
     return {fluid_, boundary_, search_, kernel_, mass(), restDensity(), spacing()};
 }
 
+PairView FluidSystem::pairs() const {
+    const auto components = [](const sph::VectorField& f, const Real*& x, const Real*& y,
+                               const Real*& z) {
+        x = f.x();
+        y = f.y();
+        z = f.z();
+    };
+    PairView v;
+    components(fluid_.positions(), v.X, v.Y, v.Z);
+    components(fluid_.vector("U"), v.UX, v.UY, v.UZ);
+    const auto& fl = search_.fluidNeighbours();
+    v.fluidOffsets = fl.offsets().data();
+    v.fluidIndices = fl.indices().data();
+    v.walls = !boundary_.empty();
+    v.coupled = boundaryCoupled();
+    if (v.walls) {
+        const auto& bl = search_.boundaryNeighbours();
+        v.wallOffsets = bl.offsets().data();
+        v.wallIndices = bl.indices().data();
+        components(boundary_.positions(), v.BX, v.BY, v.BZ);
+        components(boundary_.vector("U"), v.BUX, v.BUY, v.BUZ);
+        v.psi = boundary_.scalar("psi").data();
+        v.volume = boundary_.scalar("volume").data();
+    }
+    v.mass = mass();
+    return v;
+}
+
 template <class K>
 void FluidSystem::pressure(const K& k,
                            const std::vector<Real>& p,
                            const std::vector<Real>& rho,
                            sph::VectorField& a) const {
-    const auto& x = fluid_.positions();
-    const Real *X = x.x(), *Y = x.y(), *Z = x.z();
-    const auto& fl = search_.fluidNeighbours();
-    const std::int64_t* fo = fl.offsets().data();
-    const Index* fi = fl.indices().data();
-    const bool coupled = boundaryCoupled();
-    const auto& bl = search_.boundaryNeighbours();
-    const std::int64_t* bo = coupled ? bl.offsets().data() : nullptr;
-    const Index* bi = coupled ? bl.indices().data() : nullptr;
-    const auto& bx = boundary_.positions();
-    const Real *BX = bx.x(), *BY = bx.y(), *BZ = bx.z();
-    const Real* psi = coupled ? boundary_.scalar("psi").data() : nullptr;
+    const PairView pv = pairs();
     const Real m = mass();
     const std::int64_t n = size();
     scratch_.resize(fluid_.size());
@@ -466,35 +427,18 @@ void FluidSystem::pressure(const K& k,
     parallelFor(0, n, [&](std::int64_t i) { q[i] = p[i] / (rho[i] * rho[i]); });
     Real *AX = a.x(), *AY = a.y(), *AZ = a.z();
     parallelFor(0, n, [&](std::int64_t i) {
-        const Real xi = X[i], yi = Y[i], zi = Z[i];
         const Real qi = q[i];
-        Real sx = 0, sy = 0, sz = 0;
-        for (std::int64_t s = fo[i]; s < fo[i + 1]; ++s) {
-            const Index j = fi[s];
-            const Real dx = xi - X[j], dy = yi - Y[j], dz = zi - Z[j];
-            const Real f = (qi + q[j]) * k.gradFactor(std::sqrt(dx * dx + dy * dy + dz * dz));
-            sx += f * dx;
-            sy += f * dy;
-            sz += f * dz;
-        }
-        sx *= m;
-        sy *= m;
-        sz *= m;
-        if (coupled && qi != 0) {
-            Real bx_ = 0, by_ = 0, bz_ = 0;
-            for (std::int64_t s = bo[i]; s < bo[i + 1]; ++s) {
-                const Index b = bi[s];
-                const Real dx = xi - BX[b], dy = yi - BY[b], dz = zi - BZ[b];
-                const Real f = psi[b] * k.gradFactor(std::sqrt(dx * dx + dy * dy + dz * dz));
-                bx_ += f * dx;
-                by_ += f * dy;
-                bz_ += f * dz;
-            }
+        Real sx, sy, sz;
+        pv.fluidGradientSum(
+            i, k, m, [&](const NeighbourPair& ij, Real) { return qi + q[ij.j]; }, sx, sy, sz);
+        if (pv.coupled && qi != 0) {
+            Real bx, by, bz;
+            pv.wallGradientSum(i, k, bx, by, bz);
             // Mirrored: p_b = p_i and rho_b = rho_i, so the symmetric sum's two terms are
             // equal and the wall acts as fluid of the same pressure would.
-            sx += 2 * qi * bx_;
-            sy += 2 * qi * by_;
-            sz += 2 * qi * bz_;
+            sx += 2 * qi * bx;
+            sy += 2 * qi * by;
+            sz += 2 * qi * bz;
         }
         AX[i] -= sx;
         AY[i] -= sy;
@@ -514,45 +458,26 @@ void FluidSystem::predictDensities(const std::vector<Real>& rho,
                                    std::vector<Real>& out) const {
     std::visit(
         [&](const auto& k) {
-            const auto& x = fluid_.positions();
-            const Real *X = x.x(), *Y = x.y(), *Z = x.z();
+            const PairView pv = pairs();
             const Real *VX = v.x(), *VY = v.y(), *VZ = v.z();
-            const auto& fl = search_.fluidNeighbours();
-            const std::int64_t* fo = fl.offsets().data();
-            const Index* fi = fl.indices().data();
-            const bool coupled = boundaryCoupled();
-            const auto& bl = search_.boundaryNeighbours();
-            const std::int64_t* bo = coupled ? bl.offsets().data() : nullptr;
-            const Index* bi = coupled ? bl.indices().data() : nullptr;
-            const auto& bx = boundary_.positions();
-            const Real *BX = bx.x(), *BY = bx.y(), *BZ = bx.z();
-            const Real* psi = coupled ? boundary_.scalar("psi").data() : nullptr;
-            const sph::VectorField* bu = coupled ? &boundary_.vector("U") : nullptr;
-            const Real* BUX = coupled ? bu->x() : nullptr;
-            const Real* BUY = coupled ? bu->y() : nullptr;
-            const Real* BUZ = coupled ? bu->z() : nullptr;
             const Real m = mass();
             out.resize(fluid_.size());
             parallelFor(0, size(), [&](std::int64_t i) {
-                const Real xi = X[i], yi = Y[i], zi = Z[i];
                 const Real ui = VX[i], vi = VY[i], wi = VZ[i];
                 Real fluidSum = 0;
-                for (std::int64_t s = fo[i]; s < fo[i + 1]; ++s) {
-                    const Index j = fi[s];
-                    const Real dx = xi - X[j], dy = yi - Y[j], dz = zi - Z[j];
-                    const Real g = k.gradFactor(std::sqrt(dx * dx + dy * dy + dz * dz));
-                    fluidSum += g * ((ui - VX[j]) * dx + (vi - VY[j]) * dy + (wi - VZ[j]) * dz);
-                }
+                pv.forFluidGradients(i, k, [&](const NeighbourPair& ij, Real g) {
+                    const Index j = ij.j;
+                    fluidSum +=
+                        g * ((ui - VX[j]) * ij.dx + (vi - VY[j]) * ij.dy + (wi - VZ[j]) * ij.dz);
+                });
                 Real wallSum = 0;
-                if (coupled) {
-                    for (std::int64_t s = bo[i]; s < bo[i + 1]; ++s) {
-                        const Index b = bi[s];
-                        const Real dx = xi - BX[b], dy = yi - BY[b], dz = zi - BZ[b];
-                        const Real g =
-                            psi[b] * k.gradFactor(std::sqrt(dx * dx + dy * dy + dz * dz));
-                        wallSum +=
-                            g * ((ui - BUX[b]) * dx + (vi - BUY[b]) * dy + (wi - BUZ[b]) * dz);
-                    }
+                if (pv.coupled) {
+                    pv.forWallGradients(i, k, [&](const NeighbourPair& ib, Real gradient) {
+                        const Index b = ib.j;
+                        const Real g = pv.psi[b] * gradient;
+                        wallSum += g * ((ui - pv.BUX[b]) * ib.dx + (vi - pv.BUY[b]) * ib.dy +
+                                        (wi - pv.BUZ[b]) * ib.dz);
+                    });
                 }
                 out[i] = rho[i] + dt * (m * fluidSum + wallSum);
             });
@@ -692,12 +617,8 @@ long FluidSystem::countLeaks() {
     if (boundary_.empty()) {
         return 0;
     }
-    const auto& x = fluid_.positions();
-    const Real *X = x.x(), *Y = x.y(), *Z = x.z();
-    const auto& bl = search_.boundaryNeighbours();
-    const auto& bx = boundary_.positions();
+    const PairView pv = pairs();
     const auto& normals = boundary_.vector("normals");
-    const Real *BX = bx.x(), *BY = bx.y(), *BZ = bx.z();
     const Real *NX = normals.x(), *NY = normals.y(), *NZ = normals.z();
     const Real* depth = boundary_.scalar("depth").data();
     auto& flag = fluid_.label("leaked");
@@ -706,18 +627,14 @@ long FluidSystem::countLeaks() {
     std::visit(
         [&](const auto& k) {
             parallelFor(0, size(), [&](std::int64_t i) {
-                const auto list = bl[static_cast<Index>(i)];
-                if (list.empty()) {
-                    return;
-                }
                 Real weighted = 0;
                 Real weights = 0;
-                for (const Index b : list) {
-                    const Real dx = X[i] - BX[b], dy = Y[i] - BY[b], dz = Z[i] - BZ[b];
-                    const Real w = k.W(std::sqrt(dx * dx + dy * dy + dz * dz));
-                    weighted += w * (dx * NX[b] + dy * NY[b] + dz * NZ[b] - depth[b]);
+                pv.forWalls(i, [&](const NeighbourPair& ib) {
+                    const Index b = ib.j;
+                    const Real w = k.W(ib.r());
+                    weighted += w * (ib.dx * NX[b] + ib.dy * NY[b] + ib.dz * NZ[b] - depth[b]);
                     weights += w;
-                }
+                });
                 if (weights > 0 && weighted < 0) {
                     const auto t = static_cast<std::size_t>(threadIndex());
                     ++now[t].value;

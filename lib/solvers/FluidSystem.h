@@ -4,6 +4,7 @@
 #include "core/Motion.h"
 #include "core/Types.h"
 #include "models/FluidModel.h"
+#include "solvers/PairView.h"
 #include "sph/Kernel.h"
 #include "sph/NeighbourSearch.h"
 #include "sph/ParticleSet.h"
@@ -198,6 +199,10 @@ public:
     const std::vector<std::unique_ptr<models::FluidModel>>& fluidModels() const { return models_; }
     /// The view the models get.
     models::FluidView view() const;
+    /// What a pair sweep reads (PairView.h): the fluid's positions and velocities, the
+    /// wall particles' positions, velocities, psi and volumes, the current lists, the mass.
+    /// Valid until the lists are rebuilt, the fluid reordered or the walls moved.
+    PairView pairs() const;
 
     /// sum_j |m grad W_ij|^2 (kg^2/m^8) of a particle inside a cubic lattice of the fluid's
     /// spacing: the scale of the diagonal of the pressure equations of IISPH and DFSPH, which

@@ -54,36 +54,19 @@ ImplicitIncompressibleSolver::ImplicitIncompressibleSolver(const Dictionary& d,
 
 template <class K>
 void ImplicitIncompressibleSolver::setUp(const K& k, FluidSystem& system, Real dt) {
-    const auto& fluid = system.fluid();
-    const auto& boundary = system.boundary();
-    const auto& x = fluid.positions();
-    const Real *X = x.x(), *Y = x.y(), *Z = x.z();
-    const auto& u = fluid.vector("U");
-    const Real *UX = u.x(), *UY = u.y(), *UZ = u.z();
+    auto& fluid = system.fluid();
+    const PairView pv = system.pairs();
+    const Real *UX = pv.UX, *UY = pv.UY, *UZ = pv.UZ;
     const auto& a = fluid.vector("a");
     const Real *AX = a.x(), *AY = a.y(), *AZ = a.z();
     const Real* rho = fluid.scalar("rho").data();
-    Real* p = system.fluid().scalar("p").data();
-    const auto& fl = system.search().fluidNeighbours();
-    const std::int64_t* fo = fl.offsets().data();
-    const Index* fi = fl.indices().data();
-    const bool coupled = system.boundaryCoupled();
-    const auto& bl = system.search().boundaryNeighbours();
-    const std::int64_t* bo = coupled ? bl.offsets().data() : nullptr;
-    const Index* bi = coupled ? bl.indices().data() : nullptr;
-    const auto& bx = boundary.positions();
-    const Real *BX = bx.x(), *BY = bx.y(), *BZ = bx.z();
-    const Real* psi = coupled ? boundary.scalar("psi").data() : nullptr;
-    const sph::VectorField* bu = coupled ? &boundary.vector("U") : nullptr;
-    const Real* BUX = coupled ? bu->x() : nullptr;
-    const Real* BUY = coupled ? bu->y() : nullptr;
-    const Real* BUZ = coupled ? bu->z() : nullptr;
-    const Real m = system.mass();
+    Real* p = fluid.scalar("p").data();
+    const Real m = pv.mass;
     const Real dt2 = dt * dt;
     const Real warm = settings_.warmStart ? Real(0.5) : Real(0);
     const Real floor = Real(0.25) * system.latticeGradientSum();
     const std::size_t n = fluid.size();
-    gradients_.resize(3 * fl.indices().size());
+    gradients_.resize(3 * system.search().fluidNeighbours().indices().size());
     sumGrad_.resize(n);
     D_.resize(n);
     aii_.resize(n);
@@ -96,39 +79,37 @@ void ImplicitIncompressibleSolver::setUp(const K& k, FluidSystem& system, Real d
     Real* G = gradients_.data();
     Real *SX = sumGrad_.x(), *SY = sumGrad_.y(), *SZ = sumGrad_.z();
     parallelFor(0, system.size(), [&](std::int64_t i) {
-        const Real xi = X[i], yi = Y[i], zi = Z[i];
         // v_adv = v + dt a_nonp, formed on the fly rather than stored.
         const Real ui = UX[i] + dt * AX[i], vi = UY[i] + dt * AY[i], wi = UZ[i] + dt * AZ[i];
         Real ax = 0, ay = 0, az = 0;  // sum_j m grad W_ij
         Real sq = 0;                  // sum_j |m grad W_ij|^2
         Real div = 0;                 // sum_j m (v_i - v_j) . grad W_ij
-        for (std::int64_t s = fo[i]; s < fo[i + 1]; ++s) {
-            const Index j = fi[s];
-            const Real dx = xi - X[j], dy = yi - Y[j], dz = zi - Z[j];
-            const Real f = m * k.gradFactor(std::sqrt(dx * dx + dy * dy + dz * dz));
-            const Real gx = f * dx, gy = f * dy, gz = f * dz;
-            G[3 * s] = gx;
-            G[3 * s + 1] = gy;
-            G[3 * s + 2] = gz;
+        pv.forFluidGradients(i, k, [&](const NeighbourPair& ij, Real gradient) {
+            const Index j = ij.j;
+            const Real f = m * gradient;
+            const Real gx = f * ij.dx, gy = f * ij.dy, gz = f * ij.dz;
+            Real* g = G + 3 * ij.slot;
+            g[0] = gx;
+            g[1] = gy;
+            g[2] = gz;
             ax += gx;
             ay += gy;
             az += gz;
             sq += gx * gx + gy * gy + gz * gz;
             div += (ui - UX[j] - dt * AX[j]) * gx + (vi - UY[j] - dt * AY[j]) * gy +
                    (wi - UZ[j] - dt * AZ[j]) * gz;
-        }
+        });
         Real bx_ = 0, by_ = 0, bz_ = 0;  // sum_b psi_b grad W_ib
-        if (coupled) {
-            for (std::int64_t s = bo[i]; s < bo[i + 1]; ++s) {
-                const Index b = bi[s];
-                const Real dx = xi - BX[b], dy = yi - BY[b], dz = zi - BZ[b];
-                const Real f = psi[b] * k.gradFactor(std::sqrt(dx * dx + dy * dy + dz * dz));
-                const Real gx = f * dx, gy = f * dy, gz = f * dz;
+        if (pv.coupled) {
+            pv.forWallGradients(i, k, [&](const NeighbourPair& ib, Real gradient) {
+                const Index b = ib.j;
+                const Real f = pv.psi[b] * gradient;
+                const Real gx = f * ib.dx, gy = f * ib.dy, gz = f * ib.dz;
                 bx_ += gx;
                 by_ += gy;
                 bz_ += gz;
-                div += (ui - BUX[b]) * gx + (vi - BUY[b]) * gy + (wi - BUZ[b]) * gz;
-            }
+                div += (ui - pv.BUX[b]) * gx + (vi - pv.BUY[b]) * gy + (wi - pv.BUZ[b]) * gz;
+            });
         }
         const Real ri = rho[i];
         const Real wi2 = dt2 / (ri * ri);
@@ -151,9 +132,7 @@ void ImplicitIncompressibleSolver::setUp(const K& k, FluidSystem& system, Real d
 }
 
 void ImplicitIncompressibleSolver::displacements(const FluidSystem& system) {
-    const auto& fl = system.search().fluidNeighbours();
-    const std::int64_t* fo = fl.offsets().data();
-    const Index* fi = fl.indices().data();
+    const PairView pv = system.pairs();
     const Real* G = gradients_.data();
     const Real* wp = wp_.data();
     const Real *SX = sumGrad_.x(), *SY = sumGrad_.y(), *SZ = sumGrad_.z();
@@ -162,12 +141,12 @@ void ImplicitIncompressibleSolver::displacements(const FluidSystem& system) {
         // D_i = d_ii p_i + sum_j d_ij p_j = -(w_i p_i (A + B)_i + sum_j w_j p_j m grad W_ij)
         // with w = dt^2 / rho^2 (IISPH eq. 9).
         Real sx = 0, sy = 0, sz = 0;
-        for (std::int64_t s = fo[i]; s < fo[i + 1]; ++s) {
-            const Real c = wp[fi[s]];
+        pv.forFluidSlots(i, [&](std::int64_t s, Index j) {
+            const Real c = wp[j];
             sx += c * G[3 * s];
             sy += c * G[3 * s + 1];
             sz += c * G[3 * s + 2];
-        }
+        });
         const Real c = wp[i];
         OX[i] = -(c * SX[i] + sx);
         OY[i] = -(c * SY[i] + sy);
@@ -176,9 +155,7 @@ void ImplicitIncompressibleSolver::displacements(const FluidSystem& system) {
 }
 
 void ImplicitIncompressibleSolver::densitiesAndPressures(const FluidSystem& system) {
-    const auto& fl = system.search().fluidNeighbours();
-    const std::int64_t* fo = fl.offsets().data();
-    const Index* fi = fl.indices().data();
+    const PairView pv = system.pairs();
     const Real* G = gradients_.data();
     const Real* p = system.fluid().scalar("p").data();
     const Real *OX = D_.x(), *OY = D_.y(), *OZ = D_.z();
@@ -191,10 +168,9 @@ void ImplicitIncompressibleSolver::densitiesAndPressures(const FluidSystem& syst
         // the continuity equation with the pressure displacements (a_ii p_i + sum_i of
         // IISPH eq. 13 in one expression).
         Real sum = 0;
-        for (std::int64_t s = fo[i]; s < fo[i + 1]; ++s) {
-            const Index j = fi[s];
+        pv.forFluidSlots(i, [&](std::int64_t s, Index j) {
             sum += OX[j] * G[3 * s] + OY[j] * G[3 * s + 1] + OZ[j] * G[3 * s + 2];
-        }
+        });
         const Real rhoNew = rhoAdv_[i] + OX[i] * SX[i] + OY[i] * SY[i] + OZ[i] * SZ[i] - sum;
         const Real residual = rho0 - rhoNew;
         excess_[i] = clamp ? std::max(-residual, Real(0)) : std::abs(residual);

@@ -97,21 +97,8 @@ std::string PositionBasedFluidSolver::describe() const {
 
 template <class K>
 void PositionBasedFluidSolver::multipliers(const K& kernel, const FluidSystem& system) {
-    const auto& fluid = system.fluid();
-    const auto& boundary = system.boundary();
-    const auto& x = fluid.positions();
-    const Real *X = x.x(), *Y = x.y(), *Z = x.z();
-    const auto& fl = system.search().fluidNeighbours();
-    const std::int64_t* fo = fl.offsets().data();
-    const Index* fi = fl.indices().data();
-    const bool coupled = system.boundaryCoupled();
-    const auto& bl = system.search().boundaryNeighbours();
-    const std::int64_t* bo = coupled ? bl.offsets().data() : nullptr;
-    const Index* bi = coupled ? bl.indices().data() : nullptr;
-    const Real *BX = boundary.positions().x(), *BY = boundary.positions().y(),
-               *BZ = boundary.positions().z();
-    const Real* psi = coupled ? boundary.scalar("psi").data() : nullptr;
-    const Real m = system.mass();
+    const PairView pv = system.pairs();
+    const Real m = pv.mass;
     const Real rho0 = system.restDensity();
     const Real invRho0 = 1 / rho0;
     const Real w0 = kernel.W0();
@@ -119,37 +106,33 @@ void PositionBasedFluidSolver::multipliers(const K& kernel, const FluidSystem& s
     Real* L = lambda_.data();
     Real* R = density_.data();
     parallelFor(0, system.size(), [&](std::int64_t i) {
-        const Real xi = X[i], yi = Y[i], zi = Z[i];
         Real w = w0;
         Real gx = 0, gy = 0, gz = 0, g2 = 0;
-        for (std::int64_t s = fo[i]; s < fo[i + 1]; ++s) {
-            const Index j = fi[s];
-            const Real dx = xi - X[j], dy = yi - Y[j], dz = zi - Z[j];
-            const Real r = std::sqrt(dx * dx + dy * dy + dz * dz);
+        pv.forFluid(i, [&](const NeighbourPair& ij) {
+            const Real r = ij.r();
             w += kernel.W(r);
             const Real f = kernel.gradFactor(r);
-            gx += f * dx;
-            gy += f * dy;
-            gz += f * dz;
+            gx += f * ij.dx;
+            gy += f * ij.dy;
+            gz += f * ij.dz;
             g2 += f * f * r * r;
-        }
+        });
         Real rho = m * w;
         // grad_i C_i = (m sum_j gradW_ij + sum_b psi_b gradW_ib) / rho0; grad_j C_i =
         // -m gradW_ij / rho0 (eq. 8); walls do not move, so have no gradient of their own.
         gx *= m;
         gy *= m;
         gz *= m;
-        if (coupled) {
-            for (std::int64_t s = bo[i]; s < bo[i + 1]; ++s) {
-                const Index b = bi[s];
-                const Real dx = xi - BX[b], dy = yi - BY[b], dz = zi - BZ[b];
-                const Real r = std::sqrt(dx * dx + dy * dy + dz * dz);
-                rho += psi[b] * kernel.W(r);
-                const Real f = psi[b] * kernel.gradFactor(r);
-                gx += f * dx;
-                gy += f * dy;
-                gz += f * dz;
-            }
+        if (pv.coupled) {
+            pv.forWalls(i, [&](const NeighbourPair& ib) {
+                const Real r = ib.r();
+                const Real psi = pv.psi[ib.j];
+                rho += psi * kernel.W(r);
+                const Real f = psi * kernel.gradFactor(r);
+                gx += f * ib.dx;
+                gy += f * ib.dy;
+                gz += f * ib.dz;
+            });
         }
         R[i] = rho;
         const Real c = std::max(rho * invRho0 - 1, Real(0));
@@ -160,21 +143,8 @@ void PositionBasedFluidSolver::multipliers(const K& kernel, const FluidSystem& s
 
 template <class K>
 void PositionBasedFluidSolver::corrections(const K& kernel, const FluidSystem& system) {
-    const auto& fluid = system.fluid();
-    const auto& boundary = system.boundary();
-    const auto& x = fluid.positions();
-    const Real *X = x.x(), *Y = x.y(), *Z = x.z();
-    const auto& fl = system.search().fluidNeighbours();
-    const std::int64_t* fo = fl.offsets().data();
-    const Index* fi = fl.indices().data();
-    const bool coupled = system.boundaryCoupled();
-    const auto& bl = system.search().boundaryNeighbours();
-    const std::int64_t* bo = coupled ? bl.offsets().data() : nullptr;
-    const Index* bi = coupled ? bl.indices().data() : nullptr;
-    const Real *BX = boundary.positions().x(), *BY = boundary.positions().y(),
-               *BZ = boundary.positions().z();
-    const Real* psi = coupled ? boundary.scalar("psi").data() : nullptr;
-    const Real m = system.mass();
+    const PairView pv = system.pairs();
+    const Real m = pv.mass;
     const Real invRho0 = 1 / system.restDensity();
     const bool tensile = settings_.tensileInstability && settings_.k > 0;
     const Real wq = kernel.W(static_cast<Real>(settings_.deltaQ) * kernel.support());
@@ -184,35 +154,21 @@ void PositionBasedFluidSolver::corrections(const K& kernel, const FluidSystem& s
     const Real* L = lambda_.data();
     Real *DX = delta_.x(), *DY = delta_.y(), *DZ = delta_.z();
     parallelFor(0, system.size(), [&](std::int64_t i) {
-        const Real xi = X[i], yi = Y[i], zi = Z[i];
         const Real li = L[i];
-        Real sx = 0, sy = 0, sz = 0;
-        for (std::int64_t s = fo[i]; s < fo[i + 1]; ++s) {
-            const Index j = fi[s];
-            const Real dx = xi - X[j], dy = yi - Y[j], dz = zi - Z[j];
-            const Real r = std::sqrt(dx * dx + dy * dy + dz * dz);
-            Real l = li + L[j];
-            if (tensile) {
-                l -= kCorr * std::pow(kernel.W(r) * invWq, nCorr);
-            }
-            const Real f = l * kernel.gradFactor(r);
-            sx += f * dx;
-            sy += f * dy;
-            sz += f * dz;
-        }
-        sx *= m;
-        sy *= m;
-        sz *= m;
-        if (coupled && li != 0) {
-            Real wx = 0, wy = 0, wz = 0;
-            for (std::int64_t s = bo[i]; s < bo[i + 1]; ++s) {
-                const Index b = bi[s];
-                const Real dx = xi - BX[b], dy = yi - BY[b], dz = zi - BZ[b];
-                const Real f = psi[b] * kernel.gradFactor(std::sqrt(dx * dx + dy * dy + dz * dz));
-                wx += f * dx;
-                wy += f * dy;
-                wz += f * dz;
-            }
+        Real sx, sy, sz;
+        pv.fluidGradientSum(
+            i, kernel, m,
+            [&](const NeighbourPair& ij, Real r) {
+                Real l = li + L[ij.j];
+                if (tensile) {
+                    l -= kCorr * std::pow(kernel.W(r) * invWq, nCorr);
+                }
+                return l;
+            },
+            sx, sy, sz);
+        if (pv.coupled && li != 0) {
+            Real wx, wy, wz;
+            pv.wallGradientSum(i, kernel, wx, wy, wz);
             sx += li * wx;
             sy += li * wy;
             sz += li * wz;
@@ -226,13 +182,9 @@ void PositionBasedFluidSolver::corrections(const K& kernel, const FluidSystem& s
 template <class K>
 void PositionBasedFluidSolver::vorticity(const K& kernel, FluidSystem& system, Real dt) {
     auto& fluid = system.fluid();
-    const auto& x = fluid.positions();
     auto& u = fluid.vector("U");
-    const Real *X = x.x(), *Y = x.y(), *Z = x.z();
-    const auto& fl = system.search().fluidNeighbours();
-    const std::int64_t* fo = fl.offsets().data();
-    const Index* fi = fl.indices().data();
-    const Real m = system.mass();
+    const PairView pv = system.pairs();
+    const Real m = pv.mass;
     const Real* rho = density_.data();
     const std::int64_t n = system.size();
     omega_.resize(fluid.size());
@@ -244,16 +196,14 @@ void PositionBasedFluidSolver::vorticity(const K& kernel, FluidSystem& system, R
         Real* mag = scratch_.data();
         parallelFor(0, n, [&](std::int64_t i) {
             Real ox = 0, oy = 0, oz = 0;
-            for (std::int64_t s = fo[i]; s < fo[i + 1]; ++s) {
-                const Index j = fi[s];
-                const Real dx = X[i] - X[j], dy = Y[i] - Y[j], dz = Z[i] - Z[j];
-                const Real f =
-                    (m / rho[j]) * kernel.gradFactor(std::sqrt(dx * dx + dy * dy + dz * dz));
+            pv.forFluidGradients(i, kernel, [&](const NeighbourPair& ij, Real gradient) {
+                const Index j = ij.j;
+                const Real f = (m / rho[j]) * gradient;
                 const Real vx = UX[j] - UX[i], vy = UY[j] - UY[i], vz = UZ[j] - UZ[i];
-                ox += f * (vy * dz - vz * dy);
-                oy += f * (vz * dx - vx * dz);
-                oz += f * (vx * dy - vy * dx);
-            }
+                ox += f * (vy * ij.dz - vz * ij.dy);
+                oy += f * (vz * ij.dx - vx * ij.dz);
+                oz += f * (vx * ij.dy - vy * ij.dx);
+            });
             OX[i] = ox;
             OY[i] = oy;
             OZ[i] = oz;
@@ -268,15 +218,13 @@ void PositionBasedFluidSolver::vorticity(const K& kernel, FluidSystem& system, R
     const Real scale = dt * static_cast<Real>(settings_.epsilon);
     parallelFor(0, n, [&](std::int64_t i) {
         Real ex = 0, ey = 0, ez = 0;
-        for (std::int64_t s = fo[i]; s < fo[i + 1]; ++s) {
-            const Index j = fi[s];
-            const Real dx = X[i] - X[j], dy = Y[i] - Y[j], dz = Z[i] - Z[j];
-            const Real f = (m / rho[j]) * (mag[j] - mag[i]) *
-                           kernel.gradFactor(std::sqrt(dx * dx + dy * dy + dz * dz));
-            ex += f * dx;
-            ey += f * dy;
-            ez += f * dz;
-        }
+        pv.forFluidGradients(i, kernel, [&](const NeighbourPair& ij, Real gradient) {
+            const Index j = ij.j;
+            const Real f = (m / rho[j]) * (mag[j] - mag[i]) * gradient;
+            ex += f * ij.dx;
+            ey += f * ij.dy;
+            ez += f * ij.dz;
+        });
         const Real len = std::sqrt(ex * ex + ey * ey + ez * ez);
         if (!(len > 0)) {
             return;
@@ -292,13 +240,9 @@ void PositionBasedFluidSolver::vorticity(const K& kernel, FluidSystem& system, R
 template <class K>
 void PositionBasedFluidSolver::xsph(const K& kernel, FluidSystem& system) {
     auto& fluid = system.fluid();
-    const auto& x = fluid.positions();
     auto& u = fluid.vector("U");
-    const Real *X = x.x(), *Y = x.y(), *Z = x.z();
-    const auto& fl = system.search().fluidNeighbours();
-    const std::int64_t* fo = fl.offsets().data();
-    const Index* fi = fl.indices().data();
-    const Real m = system.mass();
+    const PairView pv = system.pairs();
+    const Real m = pv.mass;
     const Real* rho = density_.data();
     const Real c = static_cast<Real>(settings_.xsph);
     delta_.resize(fluid.size());
@@ -307,14 +251,13 @@ void PositionBasedFluidSolver::xsph(const K& kernel, FluidSystem& system) {
     // eq. (17): v_i += c sum_j V_j (v_j - v_i) W_ij, from the velocities before the sweep.
     parallelFor(0, system.size(), [&](std::int64_t i) {
         Real sx = 0, sy = 0, sz = 0;
-        for (std::int64_t s = fo[i]; s < fo[i + 1]; ++s) {
-            const Index j = fi[s];
-            const Real dx = X[i] - X[j], dy = Y[i] - Y[j], dz = Z[i] - Z[j];
-            const Real w = (m / rho[j]) * kernel.W(std::sqrt(dx * dx + dy * dy + dz * dz));
+        pv.forFluid(i, [&](const NeighbourPair& ij) {
+            const Index j = ij.j;
+            const Real w = (m / rho[j]) * kernel.W(ij.r());
             sx += w * (UX[j] - UX[i]);
             sy += w * (UY[j] - UY[i]);
             sz += w * (UZ[j] - UZ[i]);
-        }
+        });
         DX[i] = UX[i] + c * sx;
         DY[i] = UY[i] + c * sy;
         DZ[i] = UZ[i] + c * sz;

@@ -161,20 +161,7 @@ template <class K>
 void PredictiveCorrectiveSolver::localStiffness(const K& kernel,
                                                 const FluidSystem& system,
                                                 Real dt) {
-    const auto& fluid = system.fluid();
-    const auto& boundary = system.boundary();
-    const auto& x = fluid.positions();
-    const Real *X = x.x(), *Y = x.y(), *Z = x.z();
-    const auto& fl = system.search().fluidNeighbours();
-    const std::int64_t* fo = fl.offsets().data();
-    const Index* fi = fl.indices().data();
-    const bool coupled = system.boundaryCoupled();
-    const auto& bl = system.search().boundaryNeighbours();
-    const std::int64_t* bo = coupled ? bl.offsets().data() : nullptr;
-    const Index* bi = coupled ? bl.indices().data() : nullptr;
-    const Real *BX = boundary.positions().x(), *BY = boundary.positions().y(),
-               *BZ = boundary.positions().z();
-    const Real* BV = coupled ? boundary.scalar("volume").data() : nullptr;
+    const PairView pv = system.pairs();
     // The rest volume m / rho0: an SPH density's deficit at a free surface is missing
     // neighbours, not a larger particle.
     const Real volume = system.mass() / system.restDensity();
@@ -182,32 +169,27 @@ void PredictiveCorrectiveSolver::localStiffness(const K& kernel,
     const Real invH = 1 / H;
     const Real inv4pi = Real(0.25) / std::numbers::pi_v<Real>;
     const Real invDt2 = 1 / (dt * dt);
-    k_.resize(fluid.size());
+    k_.resize(system.fluid().size());
     parallelFor(0, system.size(), [&](std::int64_t i) {
-        const Real xi = X[i], yi = Y[i], zi = Z[i];
         // The particle's own sphere, where G is singular: int_0^a (1/r - 1/H) r^2 dr.
         const Real a = std::cbrt(Real(3) * volume * inv4pi);
         Real sum = std::max(a * a * Real(0.5) - a * a * a * invH / 3, Real(0));
         Real fluidSum = 0;
-        for (std::int64_t s = fo[i]; s < fo[i + 1]; ++s) {
-            const Index j = fi[s];
-            const Real dx = xi - X[j], dy = yi - Y[j], dz = zi - Z[j];
-            const Real r = std::sqrt(dx * dx + dy * dy + dz * dz);
+        pv.forFluid(i, [&](const NeighbourPair& ij) {
+            const Real r = ij.r();
             if (r > 0) {
                 fluidSum += 1 / r - invH;
             }
-        }
+        });
         sum += inv4pi * volume * fluidSum;
-        if (coupled) {
+        if (pv.coupled) {
             Real wallSum = 0;
-            for (std::int64_t s = bo[i]; s < bo[i + 1]; ++s) {
-                const Index b = bi[s];
-                const Real dx = xi - BX[b], dy = yi - BY[b], dz = zi - BZ[b];
-                const Real r = std::sqrt(dx * dx + dy * dy + dz * dz);
+            pv.forWalls(i, [&](const NeighbourPair& ib) {
+                const Real r = ib.r();
                 if (r > 0) {
-                    wallSum += BV[b] * (1 / r - invH);
+                    wallSum += pv.volume[ib.j] * (1 / r - invH);
                 }
-            }
+            });
             sum += inv4pi * wallSum;
         }
         k_[i] = sum * invDt2;
@@ -216,40 +198,11 @@ void PredictiveCorrectiveSolver::localStiffness(const K& kernel,
 
 template <class K>
 void PredictiveCorrectiveSolver::predictDensities(const K& kernel, const FluidSystem& system) {
-    const auto& boundary = system.boundary();
-    const Real *X = positionPredicted_.x(), *Y = positionPredicted_.y(),
-               *Z = positionPredicted_.z();
-    const auto& fl = system.search().fluidNeighbours();
-    const std::int64_t* fo = fl.offsets().data();
-    const Index* fi = fl.indices().data();
-    const bool coupled = system.boundaryCoupled();
-    const auto& bl = system.search().boundaryNeighbours();
-    const std::int64_t* bo = coupled ? bl.offsets().data() : nullptr;
-    const Index* bi = coupled ? bl.indices().data() : nullptr;
-    const Real *BX = boundary.positions().x(), *BY = boundary.positions().y(),
-               *BZ = boundary.positions().z();
-    const Real* psi = coupled ? boundary.scalar("psi").data() : nullptr;
-    const Real m = system.mass();
-    const Real w0 = kernel.W0();
+    // The current lists over the predicted positions.
+    const PairView pv = system.pairs().withPositions(positionPredicted_.x(), positionPredicted_.y(),
+                                                     positionPredicted_.z());
     Real* out = rhoPredicted_.data();
-    parallelFor(0, system.size(), [&](std::int64_t i) {
-        const Real xi = X[i], yi = Y[i], zi = Z[i];
-        Real sum = w0;
-        for (std::int64_t s = fo[i]; s < fo[i + 1]; ++s) {
-            const Index j = fi[s];
-            const Real dx = xi - X[j], dy = yi - Y[j], dz = zi - Z[j];
-            sum += kernel.W(std::sqrt(dx * dx + dy * dy + dz * dz));
-        }
-        Real value = m * sum;
-        if (coupled) {
-            for (std::int64_t s = bo[i]; s < bo[i + 1]; ++s) {
-                const Index b = bi[s];
-                const Real dx = xi - BX[b], dy = yi - BY[b], dz = zi - BZ[b];
-                value += psi[b] * kernel.W(std::sqrt(dx * dx + dy * dy + dz * dz));
-            }
-        }
-        out[i] = value;
-    });
+    parallelFor(0, system.size(), [&](std::int64_t i) { out[i] = pv.density(i, kernel); });
 }
 
 PressureStats PredictiveCorrectiveSolver::step(FluidSystem& system, Real dt) {
