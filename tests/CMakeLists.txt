@@ -22,6 +22,11 @@ foreach(module core geometry sph models solvers surface whitewater render)
   spindrift_tests(${module})
 endforeach()
 
+# The solver tests build their tanks' walls with sphSample's volume rule.
+if(TARGET solvers_tests)
+  target_link_libraries(solvers_tests PRIVATE spindrift_geometry)
+endif()
+
 # Script tests (tests/cases/*/Alltest, interop checks) register themselves here.
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cases/CMakeLists.txt)
   add_subdirectory(cases)

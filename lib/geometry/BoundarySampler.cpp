@@ -4,6 +4,7 @@
 #include "core/Parallel.h"
 #include "geometry/PointGrid.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -22,19 +23,56 @@ double cubicSpline(double r, double support) {
     return 0.0;
 }
 
-std::vector<double> boundaryVolumes(const std::vector<Vec3d>& positions, double support) {
-    if (!(support > 0)) {
-        throw Error("boundary volumes: the kernel support must be positive");
+double flatWallKernelSum(int layer, int layers, double spacing, double support) {
+    const int reach = static_cast<int>(std::ceil(support / spacing));
+    double sum = 0;
+    for (int j = 0; j < layers; ++j) {
+        const double dz = (j - layer) * spacing;
+        for (int a = -reach; a <= reach; ++a) {
+            for (int b = -reach; b <= reach; ++b) {
+                const double dx = a * spacing, dy = b * spacing;
+                sum += cubicSpline(std::sqrt(dx * dx + dy * dy + dz * dz), support);
+            }
+        }
     }
+    return sum;
+}
+
+std::vector<double> boundaryVolumes(const std::vector<Vec3d>& positions,
+                                    const std::vector<int>& layer,
+                                    double spacing,
+                                    int layers,
+                                    double support) {
+    if (!(support > 0) || !(spacing > 0) || layers < 1) {
+        throw Error(
+            "boundary volumes: the kernel support and the spacing must be positive and "
+            "the layers at least 1");
+    }
+    if (layer.size() != positions.size()) {
+        throw Error("boundary volumes: one layer index per position expected");
+    }
+    // What each layer's kernel sum is on a flat wall of `layers` lattice layers: the plain
+    // Shepard volume 1/sum misses the fluid side of the wall, and these sums put it back.
+    std::vector<double> flat(static_cast<std::size_t>(layers));
+    for (int k = 0; k < layers; ++k) {
+        flat[static_cast<std::size_t>(k)] = flatWallKernelSum(k, layers, spacing, support);
+    }
+    const double cell = spacing * spacing * spacing;
     const PointGrid grid(positions, support);
     std::vector<double> volumes(positions.size());
     parallelFor(0, static_cast<std::int64_t>(positions.size()), [&](std::int64_t i) {
-        const Vec3d& p = positions[static_cast<std::size_t>(i)];
+        const std::size_t b = static_cast<std::size_t>(i);
+        const Vec3d& p = positions[b];
         double sum = 0;
         grid.forEachNeighbour(p, support, [&](std::size_t j) {
             sum += cubicSpline((positions[j] - p).norm(), support);
         });
-        volumes[static_cast<std::size_t>(i)] = 1.0 / sum;  // sum >= W(0) > 0: the particle itself
+        // Never below the lattice cell: a sum above the flat wall's comes from the solid
+        // wrapping round the particle (a tank's inner edges and corners, whose particles
+        // still stand for a cell each), not from denser sampling, which the samplers keep
+        // near the spacing (Poisson disk radius 0.8 s, duplicates within s/3 dropped).
+        const int k = std::clamp(layer[b], 0, layers - 1);
+        volumes[b] = cell * std::max(1.0, flat[static_cast<std::size_t>(k)] / sum);
     });
     return volumes;
 }
@@ -67,7 +105,8 @@ BoundaryParticles sampleBoundary(const Shape& solid, const BoundarySamplingOptio
         out.normals.push_back(normals[i]);
         out.layer.push_back(layer[i]);
     }
-    out.volumes = boundaryVolumes(out.positions, options.support);
+    out.volumes =
+        boundaryVolumes(out.positions, out.layer, options.spacing, options.layers, options.support);
     return out;
 }
 

@@ -16,13 +16,14 @@ double secondsSince(std::chrono::steady_clock::time_point t) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
 }
 
-// The walls push with the fluid particle's own stiffness in the one-sided form of Akinci
-// et al. (2012, eq. 10), as SPlisHSPlasH does, so that the velocity correction and alpha's
-// denominator |A + B|^2 + sum_j |m grad W_ij|^2 share the sum A + B of m grad W_ij and
-// psi_b grad W_ib. FluidSystem's symmetric mirror doubles the wall term, and the
-// denominator (A + 2B) . (A + B) + ... then vanishes for particles whose fluid sum opposes
-// and outweighs their wall sum up to twice: a particle of the 50k dam break left at
-// 90 m/s.
+// The walls push with the fluid particle's own stiffness mirrored onto them, in the
+// symmetric form of the fluid pairs: dv_i gets -dt sum_b psi_b 2 q_i grad W_ib
+// (FluidSystem's mirror; ImplicitIncompressibleSolver.cpp says why the one-sided form of
+// Akinci et al. 2012, eq. 10, lets a resting column creep into lattice-cell walls). The
+// continuity sum stays A + B (A, B the sums of m grad W_ij and psi_b grad W_ib), and
+// alpha's denominator (A + 2B) . (A + B) + sum_j |m grad W_ij|^2 is taken at least at its
+// one-sided value |A + B|^2 + ...: it vanishes for particles whose fluid sum opposes and
+// outweighs their wall sum, and a particle of the 50k dam break then left at 90 m/s.
 
 }  // namespace
 
@@ -66,6 +67,7 @@ void DivergenceFreeSolver::prepare(const K& k, FluidSystem& system) {
     const std::size_t n = fluid.size();
     gradients_.resize(3 * system.search().fluidNeighbours().indices().size());
     sumGrad_.resize(n);
+    wallGrad_.resize(n);
     wallRate_.resize(n);
     alpha_.resize(n);
     rate_.resize(n);
@@ -74,6 +76,7 @@ void DivergenceFreeSolver::prepare(const K& k, FluidSystem& system) {
     excess_.resize(n);
     Real* G = gradients_.data();
     Real *SX = sumGrad_.x(), *SY = sumGrad_.y(), *SZ = sumGrad_.z();
+    Real *WX = wallGrad_.x(), *WY = wallGrad_.y(), *WZ = wallGrad_.z();
     parallelFor(0, system.size(), [&](std::int64_t i) {
         const Real ui = pv.UX[i], vi = pv.UY[i], wi = pv.UZ[i];
         Real w = w0;                  // sum_j W_ij, j = i included
@@ -116,12 +119,17 @@ void DivergenceFreeSolver::prepare(const K& k, FluidSystem& system) {
         SX[i] = sx;
         SY[i] = sy;
         SZ[i] = sz;
+        WX[i] = bx_;
+        WY[i] = by_;
+        WZ[i] = bz_;
         wallRate_[i] = wall;
         rho[i] = density;
         // eq. (12) [BK17], the denominator at least a quarter of a full lattice's: it tends
         // to zero for a particle whose neighbours crowd onto it (grad W vanishes at r = 0),
         // while such a particle is compressed, and the correction would grow without bound.
-        const Real denominator = std::max(sx * sx + sy * sy + sz * sz + sq, floor);
+        const Real oneSided = sx * sx + sy * sy + sz * sz;
+        const Real mirrored = oneSided + bx_ * sx + by_ * sy + bz_ * sz;
+        const Real denominator = std::max(std::max(oneSided, mirrored) + sq, floor);
         alpha_[i] = density / denominator;
         rate_[i] = div + ui * bx_ + vi * by_ + wi * bz_ - wall;
     });
@@ -165,10 +173,11 @@ void DivergenceFreeSolver::correctVelocities(FluidSystem& system, Real dt) {
     const Real* G = gradients_.data();
     const Real* q = q_.data();
     const Real *SX = sumGrad_.x(), *SY = sumGrad_.y(), *SZ = sumGrad_.z();
+    const Real *WX = wallGrad_.x(), *WY = wallGrad_.y(), *WZ = wallGrad_.z();
     const Real scale = Predicted ? Real(1) : dt;
     parallelFor(0, system.size(), [&](std::int64_t i) {
-        // dv_i = -dt (sum_j m (q_i + q_j) grad W_ij + sum_b psi_b q_i grad W_ib), q =
-        // kappa / rho (eqs. 9 and 14 [BK17]).
+        // dv_i = -dt (sum_j m (q_i + q_j) grad W_ij + sum_b psi_b 2 q_i grad W_ib), q =
+        // kappa / rho (eqs. 9 and 14 [BK17], the walls' term mirrored).
         Real sx = 0, sy = 0, sz = 0;
         pv.forFluidSlots(i, [&](std::int64_t s, Index j) {
             const Real c = q[j];
@@ -177,9 +186,9 @@ void DivergenceFreeSolver::correctVelocities(FluidSystem& system, Real dt) {
             sz += c * G[3 * s + 2];
         });
         const Real qi = q[i];
-        TX[i] -= scale * (qi * SX[i] + sx);
-        TY[i] -= scale * (qi * SY[i] + sy);
-        TZ[i] -= scale * (qi * SZ[i] + sz);
+        TX[i] -= scale * (qi * (SX[i] + WX[i]) + sx);
+        TY[i] -= scale * (qi * (SY[i] + WY[i]) + sy);
+        TZ[i] -= scale * (qi * (SZ[i] + WZ[i]) + sz);
     });
 }
 

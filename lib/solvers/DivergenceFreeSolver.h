@@ -118,6 +118,7 @@ private:
 
     std::vector<Real> gradients_;  ///< m grad W_ij per fluid pair (CSR order), 3 each
     sph::VectorField sumGrad_;     ///< sum_j m grad W_ij + sum_b psi_b grad W_ib, kg/m^4
+    sph::VectorField wallGrad_;    ///< sum_b psi_b grad W_ib, kg/m^4
     std::vector<Real> wallRate_;   ///< sum_b psi_b v_b . grad W_ib, kg/m^3/s
     std::vector<Real> alpha_;      ///< rho_i over the sums of eq. (12), m^5/kg
     std::vector<Real> rate_;       ///< D rho / Dt of the current velocities, kg/m^3/s

@@ -20,9 +20,10 @@ namespace spindrift::solvers {
 
 /// How the walls act on the fluid (`boundary` in system/sphSchemes).
 enum class BoundaryHandling {
-    /// Akinci et al. 2012: boundary particles of volume V_b = 1 / sum_k W_bk add
-    /// psi_b W_ib (psi_b = rho0 V_b, eq. 4) to the fluid density and push back with the
-    /// fluid particle's own pressure mirrored onto them (eq. 10); friction by the
+    /// Akinci et al. 2012: boundary particles of volume V_b (sphSample's, a lattice cell on
+    /// a flat wall) add psi_b W_ib (psi_b = rho0 V_b, eq. 4) to the fluid density and push
+    /// back with the fluid particle's own pressure mirrored onto them, p_b = p_i in the
+    /// symmetric pressure force (every pressure solver alike); friction by the
     /// Laplacian viscosity of eq. (8) towards the wall's velocity.
     akinci2012,
     /// The older penalty force of Monaghan (1994): a Lennard-Jones repulsion

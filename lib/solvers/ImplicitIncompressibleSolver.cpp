@@ -16,13 +16,18 @@ double secondsSince(std::chrono::steady_clock::time_point t) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
 }
 
-// The walls push with the fluid particle's own pressure, p_b = p_i, in the one-sided form
-// of Akinci et al. (2012, eq. 10), -m psi_b p_i / rho_i^2 grad W_ib, as SPlisHSPlasH does,
-// so d_ii = -dt^2 / rho_i^2 (A + B) and a_ii = -dt^2 / rho_i^2 (|A + B|^2 + sum_j |m grad
-// W_ij|^2) < 0 (A, B the fluid and wall sums of m grad W, psi grad W). With FluidSystem's
-// symmetric mirror (the wall term doubled) the diagonal is (A + 2B) . (A + B) + ..., which
-// vanishes or turns positive for particles whose fluid sum opposes and outweighs their
-// wall sum up to twice; dividing by it blew the 50k dam break up.
+// The walls push with the fluid particle's own pressure mirrored onto them, p_b = p_i, in
+// the symmetric form of the fluid pairs: -m psi_b 2 p_i / rho_i^2 grad W_ib (FluidSystem's
+// mirror, Akinci et al. 2012 with p_b = p_i). With wall volumes of a lattice cell this
+// balances a resting column's weight at the wall layer; the one-sided form (eq. 10, psi_b
+// p_i / rho_i^2 once, as SPlisHSPlasH has it) pushes with half of that, and a column on such
+// walls creeps into them and never settles (1.8 m/s late in the conformance column). So
+// d_ii = -dt^2 / rho_i^2 (A + 2B) (A, B the fluid and wall sums of m grad W, psi grad W),
+// and the continuity sum is still A + B: a_ii = -dt^2 / rho_i^2 ((A + 2B) . (A + B) + sum_j
+// |m grad W_ij|^2). That vanishes or turns positive for a particle whose fluid sum opposes
+// and outweighs its wall sum, and dividing by it blew the 50k dam break up; the Jacobi
+// update divides by the larger of it and the one-sided value |A + B|^2 + ..., which only
+// shortens the step where the two differ and leaves the converged pressure alone.
 
 }  // namespace
 
@@ -68,6 +73,7 @@ void ImplicitIncompressibleSolver::setUp(const K& k, FluidSystem& system, Real d
     const std::size_t n = fluid.size();
     gradients_.resize(3 * system.search().fluidNeighbours().indices().size());
     sumGrad_.resize(n);
+    wallGrad_.resize(n);
     D_.resize(n);
     aii_.resize(n);
     rhoAdv_.resize(n);
@@ -78,6 +84,7 @@ void ImplicitIncompressibleSolver::setUp(const K& k, FluidSystem& system, Real d
     excess_.resize(n);
     Real* G = gradients_.data();
     Real *SX = sumGrad_.x(), *SY = sumGrad_.y(), *SZ = sumGrad_.z();
+    Real *WX = wallGrad_.x(), *WY = wallGrad_.y(), *WZ = wallGrad_.z();
     parallelFor(0, system.size(), [&](std::int64_t i) {
         // v_adv = v + dt a_nonp, formed on the fly rather than stored.
         const Real ui = UX[i] + dt * AX[i], vi = UY[i] + dt * AY[i], wi = UZ[i] + dt * AZ[i];
@@ -117,12 +124,18 @@ void ImplicitIncompressibleSolver::setUp(const K& k, FluidSystem& system, Real d
         SX[i] = sx;
         SY[i] = sy;
         SZ[i] = sz;
+        WX[i] = bx_;
+        WY[i] = by_;
+        WZ[i] = bz_;
         // a_ii = sum_j m (d_ii - d_ji) . grad W_ij + sum_b psi_b d_ii . grad W_ib with
-        // d_ii = -dt^2 / rho_i^2 (A + B), d_ji = dt^2 m / rho_i^2 grad W_ij (IISPH eq. 12).
-        // Bounded away from zero by a quarter of a full lattice's value: it tends to zero
-        // for a particle whose neighbours crowd onto it (grad W vanishes at r = 0), and
-        // the Jacobi update divides by it.
-        aii_[i] = -wi2 * std::max(sx * sx + sy * sy + sz * sz + sq, floor);
+        // d_ii = -dt^2 / rho_i^2 (A + 2B), d_ji = dt^2 m / rho_i^2 grad W_ij (IISPH eq. 12),
+        // at least its one-sided value (see the top of this file). Bounded away from zero by
+        // a quarter of a full lattice's value: it tends to zero for a particle whose
+        // neighbours crowd onto it (grad W vanishes at r = 0), and the Jacobi update
+        // divides by it.
+        const Real oneSided = sx * sx + sy * sy + sz * sz;
+        const Real mirrored = oneSided + bx_ * sx + by_ * sy + bz_ * sz;
+        aii_[i] = -wi2 * std::max(std::max(oneSided, mirrored) + sq, floor);
         rhoAdv_[i] = ri + dt * div;
         w_[i] = wi2;
         const Real p0 = warm * p[i];
@@ -136,10 +149,11 @@ void ImplicitIncompressibleSolver::displacements(const FluidSystem& system) {
     const Real* G = gradients_.data();
     const Real* wp = wp_.data();
     const Real *SX = sumGrad_.x(), *SY = sumGrad_.y(), *SZ = sumGrad_.z();
+    const Real *WX = wallGrad_.x(), *WY = wallGrad_.y(), *WZ = wallGrad_.z();
     Real *OX = D_.x(), *OY = D_.y(), *OZ = D_.z();
     parallelFor(0, system.size(), [&](std::int64_t i) {
-        // D_i = d_ii p_i + sum_j d_ij p_j = -(w_i p_i (A + B)_i + sum_j w_j p_j m grad W_ij)
-        // with w = dt^2 / rho^2 (IISPH eq. 9).
+        // D_i = d_ii p_i + sum_j d_ij p_j = -(w_i p_i (A + 2B)_i + sum_j w_j p_j m grad
+        // W_ij) with w = dt^2 / rho^2 (IISPH eq. 9), the walls' term mirrored.
         Real sx = 0, sy = 0, sz = 0;
         pv.forFluidSlots(i, [&](std::int64_t s, Index j) {
             const Real c = wp[j];
@@ -148,9 +162,9 @@ void ImplicitIncompressibleSolver::displacements(const FluidSystem& system) {
             sz += c * G[3 * s + 2];
         });
         const Real c = wp[i];
-        OX[i] = -(c * SX[i] + sx);
-        OY[i] = -(c * SY[i] + sy);
-        OZ[i] = -(c * SZ[i] + sz);
+        OX[i] = -(c * (SX[i] + WX[i]) + sx);
+        OY[i] = -(c * (SY[i] + WY[i]) + sy);
+        OZ[i] = -(c * (SZ[i] + WZ[i]) + sz);
     });
 }
 

@@ -60,39 +60,92 @@ TEST(BoundarySampler, KernelIsNormalised) {
         planeIntegral(H), 1e-6);
 }
 
-TEST(BoundarySampler, FlatWallVolumeIsSpacingSquaredOverPlaneIntegral) {
-    // A single layer of spacing s: sum_k W = (1/s^2) int_plane W + O(lattice), so
-    // V_b = s^2 H / 1.4. The cubic spline is C2, and the lattice sum at H = 2s..4s differs
-    // from the integral by under 0.4% (Euler-Maclaurin); 1% leaves room for that.
+TEST(BoundarySampler, FlatWallKernelSumsAreThePlaneAndHalfLatticeSums) {
+    // The scale of the volumes, checked against what the sums must be: one layer sums to the
+    // plane integral over s^2 (the cubic spline is C2, so the lattice sum at H = 2s..4s is
+    // within 0.4% of the integral, Euler-Maclaurin); the middle of a wall deeper than two
+    // supports to the full lattice's 1/s^3 (partition of unity; within 0.2% at H = 2s..4s,
+    // summed by hand); its surface layer to half of that plus half the plane (the lattice
+    // half-space with the plane counted once). 1% bounds each.
+    const double s = 0.05;
+    for (double factor : {2.0, 3.0, 4.0}) {
+        const double H = factor * s, plane = planeIntegral(H) / (s * s), full = 1 / (s * s * s);
+        EXPECT_NEAR(flatWallKernelSum(0, 1, s, H), plane, 0.01 * plane);
+        EXPECT_NEAR(flatWallKernelSum(5, 11, s, H), full, 0.01 * full);
+        EXPECT_NEAR(flatWallKernelSum(0, 11, s, H), 0.5 * (full + plane), 0.01 * full);
+    }
+}
+
+TEST(BoundarySampler, FlatWallParticlesHaveTheLatticeCellVolume) {
+    // Every layer of a flat wall on the lattice stands for s^3 of solid, whatever the support
+    // and the depth: its particles' sums are the flat-wall sums (the same terms in another
+    // order, so 1e-9).
+    const double s = 0.05;
+    for (int layers : {1, 2, 3}) {
+        for (double factor : {2.0, 3.0, 4.0}) {
+            const double H = factor * s;
+            const HalfSpace floor(Vec3d(0, 0, 0), Vec3d(0, 0, 1));
+            BoundarySamplingOptions o;
+            o.spacing = s;
+            o.layers = layers;
+            o.support = H;
+            o.clip = BoundingBox(Vec3d(-1, -1, -layers * s), Vec3d(1, 1, 0.01));
+            const BoundaryParticles b = sampleBoundary(floor, o);
+            ASSERT_EQ(b.size(), static_cast<std::size_t>(layers) * 41u * 41u);
+            int interior = 0;
+            for (std::size_t i = 0; i < b.size(); ++i) {
+                if (b.positions[i].head<2>().cwiseAbs().maxCoeff() < 1 - H) {
+                    EXPECT_NEAR(b.volumes[i], s * s * s, 1e-9 * s * s * s);
+                    EXPECT_NEAR((b.normals[i] - Vec3d::UnitZ()).norm(), 0, 1e-12);
+                    ++interior;
+                }
+            }
+            EXPECT_GT(interior, 900 * layers);  // 31^2 a layer at H = 4s
+        }
+    }
+}
+
+TEST(BoundarySampler, FluidOnTheLatticeStartsAtRestDensityNextToTheWall) {
+    // What the volumes are for: a fluid lattice of spacing s whose first layer lies one
+    // spacing above a layered floor has sum_f s^3 W + sum_b V_b W = 1 at every height, as in
+    // the bulk. The full lattice sum is 1 within 0.2% at H = 2s..4s (partition of unity,
+    // summed by hand), so 0.5%. Akinci's plain 1/sum gave the first layer 1.027 at H = 2s.
     const double s = 0.05;
     for (double factor : {2.0, 3.0, 4.0}) {
         const double H = factor * s;
+        const int layers = static_cast<int>(std::ceil(factor));
         const HalfSpace floor(Vec3d(0, 0, 0), Vec3d(0, 0, 1));
         BoundarySamplingOptions o;
         o.spacing = s;
-        o.layers = 1;
+        o.layers = layers;
         o.support = H;
-        o.clip = BoundingBox(Vec3d(-1, -1, -0.01), Vec3d(1, 1, 0.01));
+        o.clip = BoundingBox(Vec3d(-0.5, -0.5, -layers * s), Vec3d(0.5, 0.5, 0.01));
         const BoundaryParticles b = sampleBoundary(floor, o);
-        ASSERT_EQ(b.size(), 41u * 41u);
-        int interior = 0;
-        for (std::size_t i = 0; i < b.size(); ++i) {
-            if (b.positions[i].head<2>().cwiseAbs().maxCoeff() < 1 - H) {
-                EXPECT_NEAR(b.volumes[i], s * s / planeIntegral(H),
-                            0.01 * s * s / planeIntegral(H));
-                EXPECT_NEAR((b.normals[i] - Vec3d::UnitZ()).norm(), 0, 1e-12);
-                ++interior;
+        for (int height = 1; height <= layers + 1; ++height) {
+            const Vec3d x(0, 0, height * s);
+            double sum = 0;
+            for (std::size_t i = 0; i < b.size(); ++i) {
+                sum += b.volumes[i] * cubicSpline((b.positions[i] - x).norm(), H);
             }
+            const int reach = static_cast<int>(std::ceil(factor));
+            for (int k = 1; k <= height + reach; ++k) {
+                for (int i = -reach; i <= reach; ++i) {
+                    for (int j = -reach; j <= reach; ++j) {
+                        sum += s * s * s * cubicSpline((Vec3d(i * s, j * s, k * s) - x).norm(), H);
+                    }
+                }
+            }
+            EXPECT_NEAR(sum, 1.0, 0.005) << "H = " << factor << " s, fluid layer " << height;
         }
-        EXPECT_GT(interior, 900);  // 31^2 at H = 4s
     }
 }
 
 TEST(BoundarySampler, EdgeAndCornerVolumesFollowTheKernel) {
-    // Box surface: at an edge two closed half-planes meet, and their trapezoid sums add to the
-    // full plane's, so V = s^2 / I_plane as on a face; at a corner three closed quarter-planes
-    // meet: sum = (3/4) I_plane / s^2 + W(0) / 4 (Euler-Maclaurin on each quarter-plane, the
-    // shared edges and the corner counted once). Lattice error as on the flat wall: 1%.
+    // Box surface, one layer: at an edge two closed half-planes meet, and their trapezoid sums
+    // add to the full plane's, so an edge has a face's volume s^3; at a corner three closed
+    // quarter-planes meet: sum = (3/4) I_plane / s^2 + W(0) / 4 (Euler-Maclaurin on each
+    // quarter-plane, the shared edges and the corner counted once), and the volume is s^3
+    // times the flat sum over that. Lattice error as on the flat wall: 1%.
     const double s = 0.05;
     for (double factor : {2.0, 3.0}) {
         const double H = factor * s;
@@ -103,8 +156,9 @@ TEST(BoundarySampler, EdgeAndCornerVolumesFollowTheKernel) {
         o.support = H;
         o.clip = BoundingBox(Vec3d(-1, -1, -1), Vec3d(2, 2, 2));
         const BoundaryParticles b = sampleBoundary(box, o);
-        const double face = s * s / planeIntegral(H);
-        const double corner = 1.0 / (0.75 * planeIntegral(H) / (s * s) + 0.25 * w0(H));
+        const double face = s * s * s;
+        const double plane = planeIntegral(H) / (s * s);
+        const double corner = face * plane / (0.75 * plane + 0.25 * w0(H));
         EXPECT_NEAR(b.volumes[nearest(b, Vec3d(0.5, 0.5, 0))], face, 0.01 * face);
         EXPECT_NEAR(b.volumes[nearest(b, Vec3d(0.5, 0, 0))], face, 0.01 * face);
         for (int c = 0; c < 8; ++c) {
@@ -124,10 +178,33 @@ TEST(BoundarySampler, EdgeAndCornerVolumesFollowTheKernel) {
     }
 }
 
-TEST(BoundarySampler, LayeredWallFillsTheSupport) {
-    // Three layers at H = 2s: a surface particle sees the half lattice below it, whose sum is
-    // (1/s^3 + I_plane/s^2) / 2 (half the full lattice plus half the plane it sits in; the
-    // full lattice sums to 1/s^3 by partition of unity). 1% as above.
+TEST(BoundarySampler, TankEdgesAndCornersKeepTheLatticeCell) {
+    // Inside a tank of two layers the solid wraps round the inner edges and corners, so their
+    // kernel sums exceed the flat wall's; the particles there are lattice cells all the
+    // same, and the volume stays s^3 (a capped ratio, so exactly up to rounding). Outside a
+    // box of two layers the convex corner's sum falls short of the flat wall's, and the
+    // volume grows by that ratio.
+    const double s = 0.05, H = 2 * s;
+    BoundarySamplingOptions o;
+    o.spacing = s;
+    o.layers = 2;
+    o.support = H;
+    o.clip = BoundingBox(Vec3d(-1, -1, -1), Vec3d(2, 2, 2));
+    const InvertedShape tank(std::make_unique<Box>(Vec3d(0, 0, 0), Vec3d(1, 1, 1)));
+    const BoundaryParticles t = sampleBoundary(tank, o);
+    for (const Vec3d& p : {Vec3d(0, 0, 0), Vec3d(0.5, 0, 0), Vec3d(0, 0.5, 1), Vec3d(1, 1, 1)}) {
+        const std::size_t i = nearest(t, p);
+        EXPECT_NEAR((t.positions[i] - p).norm(), 0, 1e-12);
+        EXPECT_NEAR(t.volumes[i], s * s * s, 1e-9 * s * s * s) << p.transpose();
+    }
+    const Box box(Vec3d(0, 0, 0), Vec3d(1, 1, 1));
+    const BoundaryParticles b = sampleBoundary(box, o);
+    const std::size_t corner = nearest(b, Vec3d(0, 0, 0));
+    EXPECT_GT(b.volumes[corner], 1.2 * s * s * s);
+    EXPECT_NEAR(b.volumes[nearest(b, Vec3d(0.5, 0.5, 0))], s * s * s, 1e-9 * s * s * s);
+}
+
+TEST(BoundarySampler, LayersLieOnTheOffsetSurfaces) {
     const double s = 0.05, H = 2 * s;
     const HalfSpace floor(Vec3d(0, 0, 0), Vec3d(0, 0, 1));
     BoundarySamplingOptions o;
@@ -137,10 +214,9 @@ TEST(BoundarySampler, LayeredWallFillsTheSupport) {
     o.clip = BoundingBox(Vec3d(-0.5, -0.5, -0.2), Vec3d(0.5, 0.5, 0.01));
     const BoundaryParticles b = sampleBoundary(floor, o);
     ASSERT_EQ(b.size(), 3u * 21u * 21u);
-    const double expected = 1.0 / (0.5 * (1.0 / (s * s * s) + planeIntegral(H) / (s * s)));
     const std::size_t top = nearest(b, Vec3d(0, 0, 0));
     EXPECT_EQ(b.layer[top], 0);
-    EXPECT_NEAR(b.volumes[top], expected, 0.01 * expected);
+    EXPECT_NEAR(b.positions[top].z(), 0, 1e-12);
     const std::size_t deep = nearest(b, Vec3d(0, 0, -2 * s));
     EXPECT_EQ(b.layer[deep], 2);
     EXPECT_NEAR(b.positions[deep].z(), -2 * s, 1e-12);

@@ -165,10 +165,11 @@ TEST(FluidSystem, WallsCompleteTheDensityNextToAWall) {
         // Next to the floor only (y = d), away from the side walls.
         if (std::abs(p.y() - d) < 1e-6 && p.x() > 2.5 * d && p.x() < 0.5 - 2.5 * d &&
             p.z() > 2.5 * d && p.z() < 0.5 - 2.5 * d) {
-            // Akinci's V_b = 1 / sum_k W_bk gives the wall's surface layer 1 / 0.85 of a
-            // lattice cell (its own layer sums to 0.70, the one behind to 0.15), so the wall
-            // adds 0.15 / 0.85 instead of the missing 0.15: 2.6% too dense.
-            EXPECT_NEAR(rho[i] / kRho0, 1.0 + 0.15 * (1 / 0.85 - 1), 0.005) << p.transpose();
+            // The wall's surface layer stands for a lattice cell each (sphSample's volumes,
+            // geometry::boundaryVolumes), so the wall adds the 0.15 of the kernel sum the
+            // fluid lacks: rest density, within the lattice sum's 0.2% (Akinci's plain
+            // 1 / sum_k W_bk made this layer 2.6% too dense).
+            EXPECT_NEAR(rho[i] / kRho0, 1.0, 0.002) << p.transpose();
             ++checked;
         }
     }

@@ -79,11 +79,11 @@ TEST(IisphMatchesIsph, ConvergedPressureIsTheDirectSolution) {
             "off;",
         &iisphStats);
     ASSERT_LE(iisphStats.avgDensityError, tolerance) << iisphStats.iterations << " iterations";
-    // IISPH weighs the walls' pressure term once (Akinci et al. 2012, eq. 10), where
-    // FluidSystem's pressure force mirrors p_i onto them (twice): ISPH is told the same.
+    // IISPH mirrors p_i onto the walls, as FluidSystem's pressure force does: ISPH is told
+    // the same.
     const std::vector<double> isph = pressuresAfterStep(
         "type ISPH; laplacian iisph; linearSolver umfpack; clampPressure off; boundaryPressure "
-        "akinci;");
+        "mirrored;");
     ASSERT_EQ(iisph.size(), isph.size());
 
     // The bound the tolerance allows: IISPH stops with mean |r_i| <= eps rho0 for the

@@ -3,7 +3,6 @@
 #include "TankBuilder.h"
 #include "solvers/FluidSystem.h"
 
-#include <algorithm>
 #include <memory>
 
 namespace spindrift::solvers::test {
@@ -20,14 +19,9 @@ inline std::unique_ptr<FluidSystem> makeLatticeTankSystem(
     s.spacing = d;
     s.gravity = Vec3d(0, -9.81, 0);
     s.nu = nu;
-    // Wall particles of the fluid's own volume d^3: the walls continue the fluid's lattice,
-    // so the rest state starts at the rest density next to them too. Akinci's volume
-    // 1 / sum_k W_bk over the walls alone makes it about 3% denser there, which an
-    // incompressible solver removes in its first step with a jolt (1.6 m/s at 2 ms steps).
-    sph::ParticleSet walls = builder.walls(H);
-    std::fill(walls.scalar("volume").begin(), walls.scalar("volume").end(),
-              static_cast<Real>(d * d * d));
-    return std::make_unique<FluidSystem>(builder.fluid(blockLo, blockHi), std::move(walls),
+    // The walls continue the fluid's lattice with sphSample's volumes (d^3 on the faces),
+    // so the rest state starts at the rest density next to them too.
+    return std::make_unique<FluidSystem>(builder.fluid(blockLo, blockHi), builder.walls(H),
                                          sph::CubicSplineKernel(H), sph::NeighbourSearchSettings{},
                                          s);
 }

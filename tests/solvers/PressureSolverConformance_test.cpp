@@ -2,6 +2,7 @@
 // each keyword pressureSolvers() holds at run time, so a solver added to Register.cpp is
 // tested here without touching this file.
 
+#include "HydrostaticSlabs.h"
 #include "TankBuilder.h"
 #include "TestCase.h"
 #include "common/TestDir.h"
@@ -52,16 +53,19 @@ Dictionary solverDict(const std::string& name) {
 struct RestingColumn {
     static constexpr double d = 0.025;
     static constexpr double W = 0.2;
-    static constexpr double Hf = 0.25;
+    // m: 16 layers, so that two slabs of the bulk lie two supports from floor and surface.
+    static constexpr double Hf = 0.4;
     static constexpr double T = 1.0;  // s simulated
     // m^2/s: damps SESPH's acoustic ringing (its fundamental mode decays as exp(-nu (pi /
     // 2 Hf)^2 t), to 0.37 by the averaging window) and the incompressible solvers'
     // step-to-step pressure noise (with 0.01 their layer means scatter by 5-10%).
     static constexpr double nu = 0.05;
     static constexpr double sesphC = 20;
+    static constexpr double maxDeltaT = 5e-3;  // s
 
     std::unique_ptr<FluidSystem> system;
     std::vector<double> startHeight, meanPressure, meanHeight, meanDensity;  // by id
+    std::vector<double> meanX, meanZ;                                        // by id
     double maxSpeedLate = 0;     // m/s, over the last 0.1 s
     double maxCompression = 0;   // largest max(rho / rho0 - 1, 0) over the last 0.5 s
     double largestPressure = 0;  // Pa, over the run
@@ -78,10 +82,8 @@ struct RestingColumn {
         s.spacing = d;
         s.gravity = Vec3d(0, -kG, 0);
         s.nu = nu;
-        // Akinci walls as sphSample makes them: V_b = 1 / sum_k W_bk gives the wall's
-        // surface layer 1.5 to 2 times the fluid's volume per particle, so the column starts
-        // 1.5% (average) to 4.7% (largest) over rest density along the walls, which the
-        // incompressible solvers expel by lifting the column a little.
+        // Walls as sphSample makes them (geometry::boundaryVolumes): s^3 on the flat faces,
+        // so the lattice column starts at rest density there; less along the tank's edges.
         sph::ParticleSet walls = tank.walls(H);
         system = std::make_unique<FluidSystem>(tank.fluid(Vec3d(0, 0, 0), Vec3d(W, Hf, W)),
                                                std::move(walls), sph::CubicSplineKernel(H),
@@ -99,11 +101,13 @@ struct RestingColumn {
         meanPressure.assign(n, 0);
         meanHeight.assign(n, 0);
         meanDensity.assign(n, 0);
+        meanX.assign(n, 0);
+        meanZ.assign(n, 0);
         for (std::size_t i = 0; i < n; ++i) {
             startHeight[system->fluid().label("id")[i]] = system->fluid().positions()[i].y();
         }
         TimeStepControl control;
-        control.setMaxDeltaT(5e-3);
+        control.setMaxDeltaT(maxDeltaT);
         int samples = 0;
         double t = 0, dt = 1e-4;
         while (t < T) {
@@ -123,6 +127,8 @@ struct RestingColumn {
                     meanPressure[id[i]] += p[i];
                     meanHeight[id[i]] += f.positions()[i].y();
                     meanDensity[id[i]] += rho[i];
+                    meanX[id[i]] += f.positions()[i].x();
+                    meanZ[id[i]] += f.positions()[i].z();
                 }
                 ++samples;
                 maxCompression = std::max(maxCompression, st.maxDensityError / 100);
@@ -135,94 +141,27 @@ struct RestingColumn {
             meanPressure[i] /= samples;
             meanHeight[i] /= samples;
             meanDensity[i] /= samples;
+            meanX[i] /= samples;
+            meanZ[i] /= samples;
         }
     }
 
-    // The bulk: particles at least one support from the side walls and two from the floor
-    // and the free surface (the walls' density excess reaches into the first support), in
-    // pairs of layers counted from the top, each particle with its depth below the
-    // geometric surface (the top layer's mean height plus half a spacing). Pairs, because
-    // the collocated pressure of the incompressible solvers carries an odd-even mode from
-    // layer to layer that exerts no force (the null space of the SPH pressure gradient).
+    // The bulk and its hydrostatic pressure by the force balance (HydrostaticSlabs.h).
     template <class F>
-    int forBulkLayers(F&& f) const {
-        const double support = 2 * d;
-        const auto& fl = system->fluid();
-        const auto& id = fl.label("id");
-        std::vector<Vec3> x0(id.size());  // by id, for the lattice columns
-        for (std::size_t i = 0; i < id.size(); ++i) {
-            x0[static_cast<std::size_t>(id[i])] = fl.positions()[i];
-        }
-        // Particles of the bulk columns and how many lie above each in its column.
-        std::vector<std::pair<std::size_t, int>> bulk;
-        for (std::size_t k = 0; k < x0.size(); ++k) {
-            if (x0[k].x() < support || x0[k].x() > W - support || x0[k].z() < support ||
-                x0[k].z() > W - support) {
-                continue;
-            }
-            int above = 0;
-            for (std::size_t q = 0; q < x0.size(); ++q) {
-                if (std::abs(x0[q].x() - x0[k].x()) < d / 2 &&
-                    std::abs(x0[q].z() - x0[k].z()) < d / 2 && meanHeight[q] > meanHeight[k]) {
-                    ++above;
-                }
-            }
-            bulk.push_back({k, above});
-        }
-        // The top layer's mean height over these columns, not the highest particle of the
-        // tank: one particle left lying on the surface (or riding up a wall) would move the
-        // surface of every column up by a spacing.
-        double top = 0;
-        int tops = 0;
-        for (const auto& [k, above] : bulk) {
-            if (above == 0) {
-                top += meanHeight[k];
-                ++tops;
-            }
-        }
-        top /= std::max(tops, 1);
-        std::vector<std::vector<std::pair<std::size_t, double>>> layers(64);
-        for (const auto& [k, above] : bulk) {
-            const double depth = top + d / 2 - meanHeight[k];
-            if (depth < 2 * support || meanHeight[k] < 2 * support) {
-                continue;
-            }
-            layers[static_cast<std::size_t>(above / 2)].push_back({k, depth});
-        }
-        int count = 0;
-        for (std::size_t l = 0; l < layers.size(); ++l) {
-            if (!layers[l].empty()) {
-                f(l, layers[l]);
-                ++count;
-            }
-        }
-        return count;
+    int forBulkSlabs(F&& f) const {
+        return test::forHydrostaticSlabs(meanX, meanHeight, meanZ, W, d, kRho0, kG, f);
     }
 };
 
 class PressureSolverConformance : public ::testing::TestWithParam<std::string> {};
 
-// Solvers that do not yet pass the resting column with sphSample's wall volumes (issue 5
-// stays open for them): skipped with what they do instead, so the gap shows in every run.
-// The common cause of IISPH, PCISPH and LPSPH: the first step removes the walls' 1.5%
-// (average) density excess at once, the converged solve needs ~1 MPa and throws the column
-// up at 5-8 m/s, and the column that falls back is no longer a lattice.
+// Solvers that do not yet pass the resting column (issue 5 stays open for them): skipped
+// with what they do instead, so the gap shows in every run.
 const char* knownRestStateFailure(const std::string& solver) {
-    if (solver == "IISPH") {
-        return "first step: 100 iterations leave 0.15% (127 converge, at 1.06 MPa and "
-               "4.9 m/s); bulk pressure 0.90 and 1.34 of rho0 g depth by layer pair";
-    }
-    if (solver == "PCISPH") {
-        return "first step unconverged at 100 iterations (6.2 m/s); bulk pressure 1.10, "
-               "1.05, 1.01 of rho0 g depth by layer pair";
-    }
-    if (solver == "LPSPH") {
-        return "first step unconverged at 100 iterations (5.4 m/s), the column left 10% "
-               "taller per layer; bulk pressure 1.064-1.067 of rho0 g depth by layer pair";
-    }
     if (solver == "ISPH") {
-        return "the exact solve carries the lattice's odd-even pressure mode; the column "
-               "does not stay at rest (0.025 m/s late)";
+        return "the exact solve carries the lattice's odd-even pressure mode; the bulk "
+               "pressure is hydrostatic within 5%, but the column creeps at 0.016 m/s late "
+               "(bound 0.0028 m/s), and one direct solve a step takes this column 2-4 min";
     }
     return nullptr;
 }
@@ -244,23 +183,27 @@ TEST_P(PressureSolverConformance, ColumnAtRestStaysAtRestUnderHydrostaticPressur
 
     if (column.largestPressure > 0) {
         // Time-averaged over the last 0.5 s (10 periods of SESPH's acoustic mode) and over
-        // each pair of layers: p = rho0 g depth within 5% in the bulk.
-        const int layers = column.forBulkLayers(
+        // each slab: the hydrostatic pressure within 5% in the bulk.
+        const int slabs = column.forBulkSlabs(
             [&](std::size_t l, const std::vector<std::pair<std::size_t, double>>& ids) {
                 double sum = 0, ref = 0;
-                for (const auto& [k, depth] : ids) {
+                for (const auto& [k, hydrostatic] : ids) {
                     sum += column.meanPressure[k];
-                    ref += kRho0 * kG * depth;
+                    ref += hydrostatic;
                 }
-                EXPECT_NEAR(sum / ref, 1.0, 0.05) << "layer pair " << l;
+                EXPECT_NEAR(sum / ref, 1.0, 0.05) << "slab " << l << " from the top";
             });
-        EXPECT_GE(layers, 2);
+        EXPECT_GE(slabs, 2);
     } else {
         // A solver without pressure (PBF works on positions): check the density and the
         // positions instead. The centre of mass of a column at rest moves only as the
         // column's volume changes: down by at most Hf/2 times its largest compression, up
-        // by at most Hf times the excess it started with (expelled at the walls). Particles
-        // may trade places in the lattice, so single heights are not held to their start.
+        // by at most Hf times the excess it started with (expelled at the walls) plus what
+        // the once-a-step projection leaves open: each step's fall g dt^2 pressed into the
+        // floor and pushed back to within the tolerance, a layer may stand up to that from
+        // the one below (PBF keeps its bottom layers 0.15 mm apart each at 5 ms steps).
+        // Particles may trade places in the lattice, so single heights are not held to
+        // their start.
         double start = 0, now = 0;
         for (std::size_t k = 0; k < column.startHeight.size(); ++k) {
             start += column.startHeight[k];
@@ -268,18 +211,19 @@ TEST_P(PressureSolverConformance, ColumnAtRestStaysAtRestUnderHydrostaticPressur
         }
         const double shift = (now - start) / double(column.startHeight.size());
         EXPECT_GT(shift, -C::Hf / 2 * column.maxCompression);
-        EXPECT_LT(shift, C::Hf * column.initialExcess);
+        const double projectionGap = C::Hf / C::d * kG * C::maxDeltaT * C::maxDeltaT;
+        EXPECT_LT(shift, C::Hf * column.initialExcess + projectionGap);
         // No bulk particle is compressed beyond the largest compression the solver reported
         // (with 0.1% for the time average over changing neighbourhoods). One-sided: the
         // constraint is clamped, so it holds compression only and lets gaps open.
-        const int layers = column.forBulkLayers(
+        const int slabs = column.forBulkSlabs(
             [&](std::size_t l, const std::vector<std::pair<std::size_t, double>>& ids) {
-                for (const auto& [k, depth] : ids) {
+                for (const auto& [k, hydrostatic] : ids) {
                     EXPECT_LT(column.meanDensity[k] / kRho0, 1.0 + column.maxCompression + 1e-3)
-                        << "layer pair " << l << " particle " << k << " at depth " << depth;
+                        << "slab " << l << " particle " << k << " at " << column.meanHeight[k];
                 }
             });
-        EXPECT_GE(layers, 2);
+        EXPECT_GE(slabs, 2);
     }
 }
 

@@ -1,5 +1,6 @@
 #include "solvers/StateEquationSolver.h"
 
+#include "HydrostaticSlabs.h"
 #include "TankBuilder.h"
 #include "core/Parallel.h"
 #include "solvers/FluidSystem.h"
@@ -33,6 +34,7 @@ struct RestingColumn {
     double initialMass = 0;
     std::vector<double> meanPressure;  // by id, over the last 0.5 s
     std::vector<double> meanHeight;    // by id
+    std::vector<double> meanX, meanZ;  // by id
     double maxSpeedLate = 0;           // over the last 0.1 s
     DensityError finalError;
     long leaks = 0;
@@ -62,6 +64,8 @@ struct RestingColumn {
         control.setMaxDeltaT(2e-3);
         meanPressure.assign(initialCount, 0);
         meanHeight.assign(initialCount, 0);
+        meanX.assign(initialCount, 0);
+        meanZ.assign(initialCount, 0);
         int samples = 0;
         double t = 0, dt = 1e-4;
         while (t < 1.0) {
@@ -77,6 +81,8 @@ struct RestingColumn {
                 for (std::size_t i = 0; i < id.size(); ++i) {
                     meanPressure[id[i]] += p[i];
                     meanHeight[id[i]] += x[i].y();
+                    meanX[id[i]] += x[i].x();
+                    meanZ[id[i]] += x[i].z();
                 }
                 ++samples;
             }
@@ -88,6 +94,8 @@ struct RestingColumn {
         for (std::size_t i = 0; i < initialCount; ++i) {
             meanPressure[i] /= samples;
             meanHeight[i] /= samples;
+            meanX[i] /= samples;
+            meanZ[i] /= samples;
         }
     }
 };
@@ -110,7 +118,8 @@ void densityErrorIsTheHydrostaticCompression(const RestingColumn* column_) {
     // Tait at rest: rho / rho0 - 1 = p / (rho0 c^2) = g D / c^2 at depth D, so the mean
     // over the column is g Hf / (2 c^2) and the largest, at the floor, g Hf / c^2. The
     // mean is allowed 25% for the lattice and the free-surface layer; the maximum 50%
-    // more for Akinci's wall density excess (2.6% of the wall term, see FluidSystem_test).
+    // more for the tank's edges and corners, where the first layer settles closer to the
+    // walls.
     using C = RestingColumn;
     const double mean = 100 * kG * C::Hf / (2 * C::c * C::c);
     EXPECT_NEAR(column_->finalError.average, mean, 0.25 * mean);
@@ -119,41 +128,20 @@ void densityErrorIsTheHydrostaticCompression(const RestingColumn* column_) {
 
 void hydrostaticPressureInTheBulk(const RestingColumn* column_) {
     // Time-averaged over the last 0.5 s (about 25 periods 4 Hf / c of the acoustic mode)
-    // and over the particles of each layer, p = rho0 g depth within 5% in the bulk: at
-    // least one kernel support from every wall and from the free surface.
+    // and over each slab of the bulk, the pressure is the weight of the fluid above within
+    // 5% (HydrostaticSlabs.h).
     using C = RestingColumn;
-    const double top = *std::max_element(column_->meanHeight.begin(), column_->meanHeight.end());
-    const double surface = top + C::d / 2;
-    const auto& x0 = column_->system->fluid();
-    std::vector<Vec3> byId(x0.size());
-    const auto& id = x0.label("id");
-    for (std::size_t i = 0; i < id.size(); ++i) {
-        byId[id[i]] = x0.positions()[i];
-    }
-    const double support = 2 * C::d;
-    std::vector<double> sum(64, 0), ref(64, 0);
-    for (std::size_t i = 0; i < byId.size(); ++i) {
-        const Vec3 p = byId[i];
-        if (p.x() < support || p.x() > C::W - support || p.z() < support ||
-            p.z() > C::W - support) {
-            continue;
-        }
-        const double depth = surface - column_->meanHeight[i];
-        if (depth < 2 * support || column_->meanHeight[i] < support) {
-            continue;
-        }
-        const int layer = static_cast<int>(depth / C::d);
-        sum[layer] += column_->meanPressure[i];
-        ref[layer] += kRho0 * kG * depth;
-    }
-    int layers = 0;
-    for (std::size_t l = 0; l < sum.size(); ++l) {
-        if (ref[l] > 0) {
-            EXPECT_NEAR(sum[l] / ref[l], 1.0, 0.05) << "layer " << l;
-            ++layers;
-        }
-    }
-    EXPECT_GE(layers, 5);
+    const int slabs = test::forHydrostaticSlabs(
+        column_->meanX, column_->meanHeight, column_->meanZ, C::W, C::d, kRho0, kG,
+        [&](std::size_t l, const std::vector<std::pair<std::size_t, double>>& ids) {
+            double sum = 0, ref = 0;
+            for (const auto& [k, hydrostatic] : ids) {
+                sum += column_->meanPressure[k];
+                ref += hydrostatic;
+            }
+            EXPECT_NEAR(sum / ref, 1.0, 0.05) << "slab " << l << " from the top";
+        });
+    EXPECT_GE(slabs, 2);
 }
 
 void noParticleLeavesTheTank(const RestingColumn* column_) {

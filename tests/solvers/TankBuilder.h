@@ -1,11 +1,10 @@
 #pragma once
 
-#include "core/Parallel.h"
 #include "core/Types.h"
-#include "sph/Kernel.h"
-#include "sph/NeighbourSearch.h"
+#include "geometry/BoundarySampler.h"
 #include "sph/ParticleSet.h"
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -13,7 +12,8 @@ namespace spindrift::solvers::test {
 
 /// Builds the particles of the solver tests: a closed box tank whose wall particles lie on
 /// a cubic lattice of spacing d (surface layer on the faces of [lo, hi], `layers` layers
-/// outwards, normals into the tank, Akinci volumes V_b = 1 / sum_k W_bk), and fluid blocks
+/// outwards, normals into the tank, volumes by sphSample's rule, geometry::boundaryVolumes),
+/// and fluid blocks
 /// on the same lattice shifted half a spacing in from the walls' effective surface (the
 /// first fluid layer one spacing from the wall particles, as each particle stands for a
 /// cube of side d around it).
@@ -32,20 +32,24 @@ public:
         const Vec3d n = ((hi_ - lo_) / d_).array().round();
         const int L = layers_;
         std::vector<Vec3d> xs, ns;
+        std::vector<int> layer;
         for (int k = -L + 1; k <= int(n.z()) + L - 1; ++k) {
             for (int j = -L + 1; j <= int(n.y()) + L - 1; ++j) {
                 for (int i = -L + 1; i <= int(n.x()) + L - 1; ++i) {
                     const int c[3] = {i, j, k};
                     Vec3d normal = Vec3d::Zero();
                     bool wall = false;
+                    int depth = 0;
                     for (int a = 0; a < 3; ++a) {
                         const int na = int(n[a]);
                         if (c[a] <= 0) {
                             normal[a] += 1;
                             wall = true;
+                            depth = std::max(depth, -c[a]);
                         } else if (c[a] >= na) {
                             normal[a] -= 1;
                             wall = true;
+                            depth = std::max(depth, c[a] - na);
                         }
                     }
                     if (!wall) {
@@ -53,6 +57,7 @@ public:
                     }
                     xs.push_back(lo_ + d_ * Vec3d(i, j, k));
                     ns.push_back(normal.normalized());
+                    layer.push_back(depth);
                 }
             }
         }
@@ -61,24 +66,11 @@ public:
             b.positions().set(q, xs[q].cast<Real>());
             normals.set(q, ns[q].cast<Real>());
         }
-        // V_b = 1 / sum_k W_bk over the wall particles, the particle itself included
-        // (Akinci et al. 2012, eq. 4).
-        const sph::Kernel kernel = sph::CubicSplineKernel(support);
-        sph::NeighbourSearch search(support);
-        search.update(b.positions());
+        const std::vector<double> v = geometry::boundaryVolumes(xs, layer, d_, L, support);
         auto& volume = b.scalar("volume");
-        const auto& x = b.positions();
-        std::visit(
-            [&](const auto& k) {
-                parallelFor(0, static_cast<std::int64_t>(b.size()), [&](std::int64_t q) {
-                    Real sum = k.W0();
-                    for (const Index c : search.fluidNeighbours()[static_cast<Index>(q)]) {
-                        sum += k.W((x[q] - x[c]).norm());
-                    }
-                    volume[q] = Real(1) / sum;
-                });
-            },
-            kernel);
+        for (std::size_t q = 0; q < xs.size(); ++q) {
+            volume[q] = static_cast<Real>(v[q]);
+        }
         return b;
     }
 
