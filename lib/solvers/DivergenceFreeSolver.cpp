@@ -127,9 +127,8 @@ void DivergenceFreeSolver::prepare(const K& k, FluidSystem& system) {
         // eq. (12) [BK17], the denominator at least a quarter of a full lattice's: it tends
         // to zero for a particle whose neighbours crowd onto it (grad W vanishes at r = 0),
         // while such a particle is compressed, and the correction would grow without bound.
-        const Real oneSided = sx * sx + sy * sy + sz * sz;
-        const Real mirrored = oneSided + bx_ * sx + by_ * sy + bz_ * sz;
-        const Real denominator = std::max(std::max(oneSided, mirrored) + sq, floor);
+        const Real self = mirroredWallSelfTerm(sx, sy, sz, bx_, by_, bz_);
+        const Real denominator = std::max(self + sq, floor);
         alpha_[i] = density / denominator;
         rate_[i] = div + ui * bx_ + vi * by_ + wi * bz_ - wall;
     });

@@ -133,9 +133,8 @@ void ImplicitIncompressibleSolver::setUp(const K& k, FluidSystem& system, Real d
         // a quarter of a full lattice's value: it tends to zero for a particle whose
         // neighbours crowd onto it (grad W vanishes at r = 0), and the Jacobi update
         // divides by it.
-        const Real oneSided = sx * sx + sy * sy + sz * sz;
-        const Real mirrored = oneSided + bx_ * sx + by_ * sy + bz_ * sz;
-        aii_[i] = -wi2 * std::max(std::max(oneSided, mirrored) + sq, floor);
+        const Real self = mirroredWallSelfTerm(sx, sy, sz, bx_, by_, bz_);
+        aii_[i] = -wi2 * std::max(self + sq, floor);
         rhoAdv_[i] = ri + dt * div;
         w_[i] = wi2;
         const Real p0 = warm * p[i];

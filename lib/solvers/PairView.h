@@ -182,4 +182,15 @@ private:
     }
 };
 
+/// The self term of a pressure solve whose walls get the fluid particle's pressure mirrored,
+/// (A + 2B) . (A + B) with S = A + B the fluid-and-wall gradient sum and B the walls' share
+/// (IISPH's a_ii, DFSPH's alpha), taken at least at the one-sided |S|^2: the exact term
+/// vanishes for a particle whose fluid sum opposes and outweighs its wall sum, and the
+/// solves divide by it. Units of |S|^2.
+inline Real mirroredWallSelfTerm(Real sx, Real sy, Real sz, Real bx, Real by, Real bz) {
+    const Real oneSided = sx * sx + sy * sy + sz * sz;
+    const Real mirrored = oneSided + bx * sx + by * sy + bz * sz;
+    return mirrored > oneSided ? mirrored : oneSided;
+}
+
 }  // namespace spindrift::solvers
