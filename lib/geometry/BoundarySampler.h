@@ -10,9 +10,8 @@ namespace spindrift::geometry {
 
 /// Static or rigid boundary particles after Akinci et al. 2012 ("Versatile rigid-fluid
 /// coupling for incompressible SPH", eq. 4-5): particles on the surface of a solid at about
-/// the fluid spacing, `layers` deep, each with a volume inversely proportional to the kernel
-/// sum over the boundary's particles (so that a dense patch weighs no more than a sparse one,
-/// see boundaryVolumes), and the outward normal (into the fluid).
+/// the fluid spacing, `layers` deep, each with a volume (a lattice cell on a flat wall, more
+/// where the sampling is sparser: boundaryVolumes) and the outward normal (into the fluid).
 struct BoundaryParticles {
     std::vector<Vec3d> positions;  ///< m
     std::vector<Vec3d> normals;    ///< unit, out of the solid

@@ -57,7 +57,7 @@ struct RestingColumn {
     static constexpr double Hf = 0.4;
     static constexpr double T = 1.0;  // s simulated
     // m^2/s: damps SESPH's acoustic ringing (its fundamental mode decays as exp(-nu (pi /
-    // 2 Hf)^2 t), to 0.37 by the averaging window) and the incompressible solvers'
+    // 2 Hf)^2 t), to 0.68 by the averaging window) and the incompressible solvers'
     // step-to-step pressure noise (with 0.01 their layer means scatter by 5-10%).
     static constexpr double nu = 0.05;
     static constexpr double sesphC = 20;
@@ -82,8 +82,8 @@ struct RestingColumn {
         s.spacing = d;
         s.gravity = Vec3d(0, -kG, 0);
         s.nu = nu;
-        // Walls as sphSample makes them (geometry::boundaryVolumes): s^3 on the flat faces,
-        // so the lattice column starts at rest density there; less along the tank's edges.
+        // Walls as sphSample makes them (geometry::boundaryVolumes): s^3 on the faces and
+        // the tank's inner edges, so the lattice column starts at rest density.
         sph::ParticleSet walls = tank.walls(H);
         system = std::make_unique<FluidSystem>(tank.fluid(Vec3d(0, 0, 0), Vec3d(W, Hf, W)),
                                                std::move(walls), sph::CubicSplineKernel(H),
