@@ -236,16 +236,25 @@ double bareEmbree(const Scene& scene, const Camera& cam, const Vec3f& sun, bool 
     return double(rays.load()) / cpu;
 }
 
-void surfaceBench(const std::filesystem::path& out) {
-    std::vector<Vec3f> v;
+/// The surface benchmarks' geometry: the 2.03M-triangle wave (with vertex normals) in the
+/// open 4 x 3 x 1.5 m tank, and the 1280x720 camera that sees both.
+struct SurfaceBenchScene {
+    std::vector<Vec3f> v, n;
     std::vector<std::array<int, 3>> tris;
-    std::vector<Vec3f> n;
-    waveSurface(1000, 1015, v, tris, n);
     std::vector<Vec3f> tv;
     std::vector<std::array<int, 3>> tt;
-    box({-0.01f, -0.01f, -0.01f}, {4.01f, 3.01f, 1.5f}, tv, tt);
-    const Camera cam =
+    Camera cam =
         Camera::perspective({5.2f, -2.0f, 2.4f}, {1.8f, 1.5f, 0.2f}, {0, 0, 1}, 45.0f, 1280, 720);
+
+    SurfaceBenchScene() {
+        waveSurface(1000, 1015, v, tris, n);
+        box({-0.01f, -0.01f, -0.01f}, {4.01f, 3.01f, 1.5f}, tv, tt);
+    }
+};
+
+void surfaceBench(const std::filesystem::path& out) {
+    const SurfaceBenchScene sb;
+    const auto& [v, n, tris, tv, tt, cam] = sb;
     std::printf("surface: %zu triangles (+%zu tank), 1280x720, 4 samples, %d threads\n",
                 tris.size(), tt.size(), threadCount());
     for (auto q : {Scene::BuildQuality::low, Scene::BuildQuality::medium}) {
@@ -309,15 +318,8 @@ void surfaceBench(const std::filesystem::path& out) {
 /// each round's pair sees about the same load, and the best of each over the rounds is the
 /// least disturbed figure.
 void waterRatio(int rounds) {
-    std::vector<Vec3f> v;
-    std::vector<std::array<int, 3>> tris;
-    std::vector<Vec3f> n;
-    waveSurface(1000, 1015, v, tris, n);
-    std::vector<Vec3f> tv;
-    std::vector<std::array<int, 3>> tt;
-    box({-0.01f, -0.01f, -0.01f}, {4.01f, 3.01f, 1.5f}, tv, tt);
-    const Camera cam =
-        Camera::perspective({5.2f, -2.0f, 2.4f}, {1.8f, 1.5f, 0.2f}, {0, 0, 1}, 45.0f, 1280, 720);
+    const SurfaceBenchScene sb;
+    const auto& [v, n, tris, tv, tt, cam] = sb;
     Scene bare;
     bare.addMesh(v, tris, n, bare.addMaterial(Material::diffuse({0.3f, 0.5f, 0.8f})));
     bare.commit();
