@@ -286,6 +286,18 @@ void IncompressibleSphSolver::solvePressure(FluidSystem& system, Real dt) {
     if (brookshaw) {
         info_.pinned = pinEnclosedGroups(A, rho, fixed);
     }
+    // The active set starts where the last step's ended: the particles its pressures (the
+    // field p, so that a restarted run starts alike) held at zero start clamped, and the
+    // rounds below only correct the few that changed (a column at rest took 6.4 solves a
+    // step from an empty set). A field without any pressure (the first step) starts empty.
+    if (settings_.clampPressure &&
+        std::any_of(pField.begin(), pField.end(), [](Real v) { return v > 0; })) {
+        for (Index i = 0; i < n; ++i) {
+            if (fixed[i] == kFree && !(pField[i] > 0)) {
+                fixed[i] = kClamped;
+            }
+        }
+    }
     // Brookshaw's -diag(V) A is symmetric positive definite; D G is used as it is.
     std::vector<double> scale;
     if (brookshaw) {

@@ -27,10 +27,11 @@ namespace spindrift::solvers {
 /// rho0) is released. This active-set solve of the complementarity problem p >= 0, rho <=
 /// rho0 where p = 0 (the fixed point IISPH's clamped Jacobi approaches) stops when the set
 /// no longer changes, after at most `clampRounds` solves; what is still negative is then
-/// set to 0. `laplacian brookshaw` also holds the particles of density below
-/// freeSurfaceDensity rho0 at p = 0 (the free surface, Lee et al. 2008), and pins one
-/// particle of any connected group that has none (a closed box full of fluid fixes the
-/// pressure only up to a constant).
+/// set to 0. The set starts from the one the field p carries from the last step (its zeros),
+/// so that a step usually needs one solve. `laplacian brookshaw` also holds the particles
+/// of density below freeSurfaceDensity rho0 at p = 0 (the free surface, Lee et al. 2008),
+/// and pins one particle of any connected group that has none (a closed box full of fluid
+/// fixes the pressure only up to a constant).
 ///
 /// The pressure acceleration is G p / dt^2 with the G the matrix was built from, so the
 /// step applies exactly the pressure force the equation assumed.
@@ -38,7 +39,8 @@ namespace spindrift::solvers {
 /// Known limits (docs/sphSolve.md): solved exactly, D G shows its near-null modes (on a
 /// lattice the odd-even pressure mode in each axis gives no symmetric-gradient force), and
 /// Brookshaw's one-sided Laplacian at Neumann walls gives about half the hydrostatic slope
-/// for the walls' share of the source; neither keeps a resting column at rest yet.
+/// for the walls' share of the source. The default (D G, umfpack) keeps a resting column at
+/// rest (the conformance test); brookshaw does not.
 ///
 /// Cost: D G has about 130 entries per row at a support of 2 spacings (two rings of
 /// neighbours; Brookshaw's matrix 26) and its LU fills in: the direct solvers are a

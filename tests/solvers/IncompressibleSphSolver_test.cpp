@@ -301,6 +301,29 @@ TEST(IncompressibleSphSolver, ClampingHoldsNegativePressuresAtZero) {
     }
 }
 
+TEST(IncompressibleSphSolver, ClampingStartsFromTheLastActiveSetAndReachesTheSamePressure) {
+    auto system = makeBlock(Vec3d(0.2, 0.3, 0.2), Vec3d(0.2, 0.15, 0.2), 0.15, 0.2, 0.97);
+    const Real dt = 2e-3;
+    Solver solver(settingsFor(Solver::Laplacian::iisph, Solver::LinearSolver::umfpack, true));
+    auto& p = system->fluid().scalar("p");
+    std::fill(p.begin(), p.end(), Real(0));
+    solver.solvePressure(*system, dt);  // from an empty set: several rounds
+    const int coldRounds = solver.lastSolve().rounds;
+    ASSERT_GT(coldRounds, 1);
+    const std::vector<Real> cold(p.begin(), p.end());
+    // Again on the same state: the field p holds the set the first solve ended with, so one
+    // solve finds it unchanged, and it is the same complementarity solution.
+    solver.solvePressure(*system, dt);
+    EXPECT_EQ(solver.lastSolve().rounds, 1);
+    double largest = 0, diff = 0;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        largest = std::max(largest, double(std::abs(cold[i])));
+        diff = std::max(diff, double(std::abs(p[i] - cold[i])));
+    }
+    // The same reduced matrix factored again: float storage of p is the only difference.
+    EXPECT_LT(diff, 1e-6 * largest);
+}
+
 TEST(IncompressibleSphSolver, ReadsItsDictionaryAndRejectsMismatchedSolvers) {
     auto system = makeBlock(Vec3d(0.1, 0.1, 0.1), Vec3d(0.1, 0.05, 0.1), 0, 0);
     {
