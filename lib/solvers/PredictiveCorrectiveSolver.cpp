@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <sstream>
 #include <utility>
@@ -246,6 +247,8 @@ PressureStats PredictiveCorrectiveSolver::step(FluidSystem& system, Real dt) {
 
     DensityError err;
     int iterations = 0;
+    double best = std::numeric_limits<double>::infinity();
+    bool restored = false;
     while (true) {
         // a = a_nonp + a_p(p), then v* = v + dt a, x* = x + dt v*.
         parallelFor(0, count, [&](std::int64_t i) {
@@ -269,9 +272,23 @@ PressureStats PredictiveCorrectiveSolver::step(FluidSystem& system, Real dt) {
         err = densityError(rhoPredicted_, rho0);
         const double measured =
             settings_.errorNorm == ErrorNorm::average ? err.average : err.maximum;
-        if ((iterations >= settings_.minIterations && measured <= settings_.maxDensityError) ||
-            iterations >= settings_.maxIterations) {
+        if (restored ||
+            (iterations >= settings_.minIterations && measured <= settings_.maxDensityError)) {
             break;
+        }
+        if (measured < best) {
+            best = measured;
+            bestPressure_.assign(p.begin(), p.end());
+        }
+        if (iterations >= settings_.maxIterations) {
+            // Out of iterations: end in the pressure of the smallest error seen, not the last
+            // one (where an iteration that stopped converging has wound the pressure up).
+            if (!(measured > best)) {
+                break;
+            }
+            std::copy(bestPressure_.begin(), bestPressure_.end(), p.begin());
+            restored = true;
+            continue;
         }
         // The signed error, so that an overshoot lowers the pressure again; p >= 0 keeps
         // the free surface from pulling (no tensile pressures).

@@ -44,7 +44,9 @@ namespace spindrift::solvers {
 /// pressure, as in the paper: started from the last step's pressure, the accumulation acts
 /// as an integral controller on the density and a column at rest bounces (tried: speeds
 /// of 0.15 m/s in a 25 cm column, against 0.015 m/s from zero). The solver keeps no state
-/// between steps.
+/// between steps. A step that reaches maxIterations ends in the pressure of the smallest
+/// error it saw (one more prediction), not the last: where the iteration stopped
+/// converging (a thin slab's wall layers, docs/sphSolve.md) the last one is wound up.
 ///
 /// Per step: the neighbour search, one density sweep, one non-pressure sweep (LPSPH: one
 /// more for k_i); per iteration two sweeps over the pairs (pressure acceleration, predicted
@@ -119,6 +121,7 @@ private:
     double prototypeK_ = 0;
     std::vector<Real> k_;
     std::vector<Real> rhoPredicted_;
+    std::vector<Real> bestPressure_;   ///< the pressure of the smallest error this step
     std::vector<Real> restDensities_;  ///< rho0 per particle, the densities of eq. (11)
     sph::VectorField accelerationNonPressure_;
     sph::VectorField acceleration_;

@@ -150,6 +150,36 @@ TEST(PredictiveCorrectiveSolver, StepsEndInTheStateWhoseErrorTheyReport) {
     }
 }
 
+TEST(PredictiveCorrectiveSolver, AStepOutOfIterationsEndsInItsSmallestError) {
+    // The prototype of a lattice 1.5 times wider than the particles' holds only its six
+    // axis neighbours in the support, so its k is several times the stiffness the fluid can
+    // take: the iteration overshoots and its error grows. A step cut off by maxIterations
+    // must then end in the best pressure it saw, at worst the error of its first prediction
+    // (the one without pressure), not in the wound-up last one.
+    setThreadCount(1);
+    const auto run = [](int maxIterations) {
+        DamBreak damBreak;
+        FluidSettings wide = settingsFor(DamBreak::d);
+        wide.spacing = 1.5 * DamBreak::d;
+        FluidSystem system(damBreak.system.fluid(), damBreak.system.boundary(),
+                           sph::CubicSplineKernel(static_cast<Real>(2 * DamBreak::d)), {}, wide);
+        PredictiveCorrectiveSolver::Settings s;
+        s.minIterations = 1;
+        s.maxIterations = maxIterations;
+        s.maxDensityError = 1e-6;  // never reached: every step runs to maxIterations
+        PredictiveCorrectiveSolver solver(s, system);
+        PressureStats st;
+        for (int step = 0; step < 3; ++step) {
+            st = solver.step(system, 2e-3f);
+        }
+        return st.avgDensityError;
+    };
+    const double withoutPressure = run(1);
+    const double cutOff = run(12);
+    ASSERT_GT(withoutPressure, 0);
+    EXPECT_LE(cutOff, withoutPressure);
+}
+
 TEST(PredictiveCorrectiveSolver, SameFieldsForOneAndTwoThreads) {
     std::vector<Real> fields[2];
     for (int threads : {1, 2}) {
