@@ -152,9 +152,11 @@ void PositionBasedFluidSolver::corrections(const K& kernel, const FluidSystem& s
     const Real kCorr = static_cast<Real>(settings_.k / d0_);
     const Real nCorr = static_cast<Real>(settings_.n);
     const Real* L = lambda_.data();
+    Real* sum = lambdaSum_.data();
     Real *DX = delta_.x(), *DY = delta_.y(), *DZ = delta_.z();
     parallelFor(0, system.size(), [&](std::int64_t i) {
         const Real li = L[i];
+        sum[i] += li;
         Real sx, sy, sz;
         pv.fluidGradientSum(
             i, kernel, m,
@@ -296,6 +298,7 @@ PressureStats PositionBasedFluidSolver::step(FluidSystem& system, Real dt) {
     stats.neighbourSearchTime = system.updateNeighbours();
     const auto t0 = std::chrono::steady_clock::now();
     lambda_.resize(n);
+    lambdaSum_.assign(n, Real(0));
     density_.resize(n);
     delta_.resize(n);
     const Real rho0 = system.restDensity();
@@ -370,8 +373,13 @@ PressureStats PositionBasedFluidSolver::step(FluidSystem& system, Real dt) {
             model->correctVelocities(view, rho, fluid.vector("U"));
         }
     }
-    auto& p = fluid.scalar("p");
-    std::fill(p.begin(), p.end(), Real(0));
+    {
+        // The equivalent pressure (see the header): p_i = -rho0 sum_k lambda_i^k / dt^2.
+        auto& p = fluid.scalar("p");
+        const Real scale = -rho0 / (dt * dt);
+        const Real* sum = lambdaSum_.data();
+        parallelFor(0, count, [&](std::int64_t i) { p[i] = scale * sum[i]; });
+    }
     stats.pressureTime = secondsSince(t0);
     return stats;
 }

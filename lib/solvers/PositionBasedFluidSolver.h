@@ -35,8 +35,11 @@ namespace spindrift::solvers {
 /// count in the constraint density and its gradient at i and receive no correction. C is
 /// clamped at zero, as the suite's density error is: a free surface's deficit is not a
 /// violation, so PBF has no tensile pressures to clump from and s_corr is off by
-/// default. PBF has no pressure: the written `p` is zero; `rho` is the density of the
-/// final positions (the one checked).
+/// default. The written `p` is the pressure whose symmetric force (eq. 6, walls mirrored)
+/// moves the particles by the step's corrections, to first order: the dx_i above is dt^2
+/// times that force's acceleration for p_i = -rho0 lambda_i / dt^2, so p_i = -rho0 sum_k
+/// lambda_i^k / dt^2 over the iterations k that were applied (s_corr left out: it is no
+/// pressure); `rho` is the density of the final positions (the one checked).
 ///
 /// Sweeps: one neighbour search per step (on the predicted positions); per iteration two
 /// sweeps over the pairs (lambda with the density, corrections), plus one more density
@@ -108,6 +111,7 @@ private:
     Settings settings_;
     double d0_ = 0;
     std::vector<Real> lambda_;
+    std::vector<Real> lambdaSum_;  ///< sum of the applied lambda_i this step
     std::vector<Real> density_;
     std::vector<Real> scratch_;
     sph::VectorField delta_;

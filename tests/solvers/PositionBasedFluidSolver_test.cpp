@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace spindrift::solvers {
@@ -136,6 +137,61 @@ TEST(PositionBasedFluidSolver, XsphSmoothsVelocityNoise) {
     }
     EXPECT_NEAR(variance[0], 512 * 1e-4, 512 * 1e-4 * 1e-3);  // float rounding of v
     EXPECT_LT(variance[1], 0.9 * variance[0]);
+}
+
+TEST(PositionBasedFluidSolver, WrittenPressureMovesTheParticlesAsTheCorrectionDid) {
+    // One correction (at most one iteration), no gravity, no viscosity: a step moves each
+    // particle by the correction alone, which is dt^2 times the symmetric pressure force of
+    // the written p with the walls mirrored (the header's p = -rho0 lambda / dt^2). A block
+    // squeezed to 96% of the spacing in a tank corner: 12% over rest density, walls beside.
+    setThreadCount(1);
+    const double d = 0.05;
+    const Real dt = 2e-3f;
+    test::TankBuilder tank(Vec3d(0, 0, 0), Vec3d(0.5, 0.5, 0.5), d);
+    const auto make = [&] {
+        sph::ParticleSet f = tank.fluid(Vec3d(0, 0, 0), Vec3d(0.3, 0.3, 0.3));
+        const Vec3 corner = Vec3::Constant(static_cast<Real>(d));
+        for (std::size_t i = 0; i < f.size(); ++i) {
+            f.positions().set(i, corner + Real(0.96) * (f.positions()[i] - corner));
+        }
+        return FluidSystem(std::move(f), tank.walls(static_cast<Real>(2 * d)),
+                           sph::CubicSplineKernel(static_cast<Real>(2 * d)), {},
+                           settingsFor(d, Vec3d::Zero()));
+    };
+    FluidSystem stepped = make();
+    FluidSystem reference = make();
+    PositionBasedFluidSolver::Settings s;
+    s.minIterations = 1;
+    s.maxIterations = 1;
+    PositionBasedFluidSolver solver(s, stepped);
+    solver.step(stepped, dt);
+
+    reference.updateNeighbours();
+    const std::size_t n = reference.fluid().size();
+    std::vector<std::size_t> byId(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        byId[stepped.fluid().label("id")[i]] = i;
+    }
+    std::vector<Real> p(n), rho0(n, static_cast<Real>(kRho0));
+    const auto& id = reference.fluid().label("id");
+    for (std::size_t i = 0; i < n; ++i) {
+        p[i] = stepped.fluid().scalar("p")[byId[id[i]]];
+    }
+    ASSERT_GT(*std::max_element(p.begin(), p.end()), 0);
+    sph::VectorField a;
+    a.resize(n);
+    reference.addPressureAccelerations(p, rho0, a);
+    double largest = 0, worst = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+        const Vec3 moved =
+            stepped.fluid().positions()[byId[id[i]]] - reference.fluid().positions()[i];
+        largest = std::max(largest, double(moved.norm()));
+        worst = std::max(worst, double((moved - dt * dt * a[i]).norm()));
+    }
+    ASSERT_GT(largest, 1e-4);  // m: the squeeze moves particles by ~1% of d
+    // Float sums over the same pairs in another order, and float positions of ~0.3 m
+    // (3e-8 m each): 1e-3 of the largest correction.
+    EXPECT_LT(worst, 1e-3 * largest);
 }
 
 TEST(PositionBasedFluidSolver, AkinciWallsHoldADamBreak) {

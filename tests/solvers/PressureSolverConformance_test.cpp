@@ -64,12 +64,11 @@ struct RestingColumn {
     static constexpr double maxDeltaT = 5e-3;  // s
 
     std::unique_ptr<FluidSystem> system;
-    std::vector<double> startHeight, meanPressure, meanHeight, meanDensity;  // by id
-    std::vector<double> meanX, meanZ;                                        // by id
-    double maxSpeedLate = 0;     // m/s, over the last 0.1 s
+    std::vector<double> meanPressure, meanHeight;  // by id
+    std::vector<double> meanX, meanZ;              // by id
+    double maxSpeedLate = 0;                       // m/s, over the last 0.1 s
     double maxCompression = 0;   // largest max(rho / rho0 - 1, 0) over the last 0.5 s
     double largestPressure = 0;  // Pa, over the run
-    double initialExcess = 0;    // average max(rho / rho0 - 1, 0) on the lattice at t = 0
     int steps = 0;
 
     explicit RestingColumn(const std::string& solverName) {
@@ -88,24 +87,13 @@ struct RestingColumn {
         system = std::make_unique<FluidSystem>(tank.fluid(Vec3d(0, 0, 0), Vec3d(W, Hf, W)),
                                                std::move(walls), sph::CubicSplineKernel(H),
                                                sph::NeighbourSearchSettings{}, s);
-        {
-            std::vector<Real> rho;
-            system->updateNeighbours();
-            system->computeDensities(rho);
-            initialExcess = system->densityError(rho).average / 100;
-        }
         const Dictionary dict = solverDict(solverName);
         const auto solver = pressureSolvers().create(dict, *system);
         const std::size_t n = system->fluid().size();
-        startHeight.assign(n, 0);
         meanPressure.assign(n, 0);
         meanHeight.assign(n, 0);
-        meanDensity.assign(n, 0);
         meanX.assign(n, 0);
         meanZ.assign(n, 0);
-        for (std::size_t i = 0; i < n; ++i) {
-            startHeight[system->fluid().label("id")[i]] = system->fluid().positions()[i].y();
-        }
         TimeStepControl control;
         control.setMaxDeltaT(maxDeltaT);
         int samples = 0;
@@ -122,11 +110,9 @@ struct RestingColumn {
                 std::max(largestPressure, double(*std::max_element(p.begin(), p.end())));
             if (t > T / 2) {
                 const auto& id = f.label("id");
-                const auto& rho = f.scalar("rho");
                 for (std::size_t i = 0; i < id.size(); ++i) {
                     meanPressure[id[i]] += p[i];
                     meanHeight[id[i]] += f.positions()[i].y();
-                    meanDensity[id[i]] += rho[i];
                     meanX[id[i]] += f.positions()[i].x();
                     meanZ[id[i]] += f.positions()[i].z();
                 }
@@ -140,7 +126,6 @@ struct RestingColumn {
         for (std::size_t i = 0; i < n; ++i) {
             meanPressure[i] /= samples;
             meanHeight[i] /= samples;
-            meanDensity[i] /= samples;
             meanX[i] /= samples;
             meanZ[i] /= samples;
         }
@@ -170,50 +155,20 @@ TEST_P(PressureSolverConformance, ColumnAtRestStaysAtRestUnderHydrostaticPressur
     const double bound = std::sqrt(2 * kG * C::Hf * std::max(column.maxCompression, 1e-3));
     EXPECT_LT(column.maxSpeedLate, bound) << "largest compression " << column.maxCompression;
 
-    if (column.largestPressure > 0) {
-        // Time-averaged over the last 0.5 s (10 periods of SESPH's acoustic mode) and over
-        // each slab: the hydrostatic pressure within 5% in the bulk.
-        const int slabs = column.forBulkSlabs(
-            [&](std::size_t l, const std::vector<std::pair<std::size_t, double>>& ids) {
-                double sum = 0, ref = 0;
-                for (const auto& [k, hydrostatic] : ids) {
-                    sum += column.meanPressure[k];
-                    ref += hydrostatic;
-                }
-                EXPECT_NEAR(sum / ref, 1.0, 0.05) << "slab " << l << " from the top";
-            });
-        EXPECT_GE(slabs, 2);
-    } else {
-        // A solver without pressure (PBF works on positions): check the density and the
-        // positions instead. The centre of mass of a column at rest moves only as the
-        // column's volume changes: down by at most Hf/2 times its largest compression, up
-        // by at most Hf times the excess it started with (expelled at the walls) plus what
-        // the once-a-step projection leaves open: each step's fall g dt^2 pressed into the
-        // floor and pushed back to within the tolerance, a layer may stand up to that from
-        // the one below (PBF keeps its bottom layers 0.15 mm apart each at 5 ms steps).
-        // Particles may trade places in the lattice, so single heights are not held to
-        // their start.
-        double start = 0, now = 0;
-        for (std::size_t k = 0; k < column.startHeight.size(); ++k) {
-            start += column.startHeight[k];
-            now += column.meanHeight[k];
-        }
-        const double shift = (now - start) / double(column.startHeight.size());
-        EXPECT_GT(shift, -C::Hf / 2 * column.maxCompression);
-        const double projectionGap = C::Hf / C::d * kG * C::maxDeltaT * C::maxDeltaT;
-        EXPECT_LT(shift, C::Hf * column.initialExcess + projectionGap);
-        // No bulk particle is compressed beyond the largest compression the solver reported
-        // (with 0.1% for the time average over changing neighbourhoods). One-sided: the
-        // constraint is clamped, so it holds compression only and lets gaps open.
-        const int slabs = column.forBulkSlabs(
-            [&](std::size_t l, const std::vector<std::pair<std::size_t, double>>& ids) {
-                for (const auto& [k, hydrostatic] : ids) {
-                    EXPECT_LT(column.meanDensity[k] / kRho0, 1.0 + column.maxCompression + 1e-3)
-                        << "slab " << l << " particle " << k << " at " << column.meanHeight[k];
-                }
-            });
-        EXPECT_GE(slabs, 2);
-    }
+    // Every solver writes its pressure (PBF the one its corrections amount to). Time-averaged
+    // over the last 0.5 s (10 periods of SESPH's acoustic mode) and over each slab: the
+    // hydrostatic pressure within 5% in the bulk.
+    ASSERT_GT(column.largestPressure, 0);
+    const int slabs = column.forBulkSlabs(
+        [&](std::size_t l, const std::vector<std::pair<std::size_t, double>>& ids) {
+            double sum = 0, ref = 0;
+            for (const auto& [k, hydrostatic] : ids) {
+                sum += column.meanPressure[k];
+                ref += hydrostatic;
+            }
+            EXPECT_NEAR(sum / ref, 1.0, 0.05) << "slab " << l << " from the top";
+        });
+    EXPECT_GE(slabs, 2);
 }
 
 // The small dam break of the Simulation tests, written every step.
