@@ -13,8 +13,9 @@ endif
 
 # Build and test packages, then the interoperability tools the tests check our output with
 # (OpenFOAM's foamDictionary, ParaView's readers under Xvfb). libopenblas0-openmp becomes
-# the system's libblas.so.3 (update-alternatives), under UMFPACK's and CHOLMOD's dense
-# kernels: the conformance test's ISPH column takes 17 s instead of 29 s with the reference BLAS.
+# the system's libblas.so.3 (update-alternatives) under UMFPACK's and CHOLMOD's dense
+# kernels: the conformance test's ISPH column takes 17 s with it, 29 s with the reference
+# BLAS.
 DEPS_BUILD   = build-essential cmake ninja-build pkg-config clang-format \
                libeigen3-dev libembree-dev libopenvdb-dev libopenvdb-tools libboost-iostreams-dev \
                libassimp-dev libfftw3-dev libsuitesparse-dev libopenblas0-openmp libtbb-dev \
