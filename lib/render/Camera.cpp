@@ -94,6 +94,56 @@ void Camera::generateRay(float x, float y, Vec3f& origin, Vec3f& direction) cons
     }
 }
 
+void Camera::generateRays16(const float* x,
+                            const float* y,
+                            float* ox,
+                            float* oy,
+                            float* oz,
+                            float* dx,
+                            float* dy,
+                            float* dz) const {
+    // The arithmetic of generateRay, lane by lane, in loops the compiler vectorises; the square
+    // roots go in a loop of their own (std::sqrt's errno path keeps a loop scalar).
+    constexpr int n = 16;
+    const float w = float(width_);
+    const float h = float(height_);
+    float a[n];
+    float b[n];
+    for (int i = 0; i < n; ++i) {
+        a[i] = (2.0f * x[i] / w - 1.0f) * halfWidth_;
+        b[i] = (1.0f - 2.0f * y[i] / h) * halfHeight_;
+    }
+    if (projection_ == Projection::perspective) {
+        float len[n];
+        for (int i = 0; i < n; ++i) {
+            dx[i] = forward_.x() + a[i] * right_.x() + b[i] * up_.x();
+            dy[i] = forward_.y() + a[i] * right_.y() + b[i] * up_.y();
+            dz[i] = forward_.z() + a[i] * right_.z() + b[i] * up_.z();
+            len[i] = dx[i] * dx[i] + dy[i] * dy[i] + dz[i] * dz[i];
+            ox[i] = position_.x();
+            oy[i] = position_.y();
+            oz[i] = position_.z();
+        }
+        for (int i = 0; i < n; ++i) {
+            len[i] = std::sqrt(len[i]);
+        }
+        for (int i = 0; i < n; ++i) {
+            dx[i] /= len[i];
+            dy[i] /= len[i];
+            dz[i] /= len[i];
+        }
+    } else {
+        for (int i = 0; i < n; ++i) {
+            ox[i] = position_.x() + a[i] * right_.x() + b[i] * up_.x();
+            oy[i] = position_.y() + a[i] * right_.y() + b[i] * up_.y();
+            oz[i] = position_.z() + a[i] * right_.z() + b[i] * up_.z();
+            dx[i] = forward_.x();
+            dy[i] = forward_.y();
+            dz[i] = forward_.z();
+        }
+    }
+}
+
 bool Camera::project(const Vec3f& p, float& x, float& y, float& depth) const {
     const Vec3f d = p - position_;
     depth = d.dot(forward_);

@@ -37,6 +37,17 @@ public:
 
     /// Ray through image position (x, y) in pixels: origin (m) and unit direction.
     void generateRay(float x, float y, Vec3f& origin, Vec3f& direction) const;
+    /// generateRay for 16 image positions at once, in structure-of-arrays form (what a 16-ray
+    /// packet holds): `x`, `y` in pixels; origins `ox`, `oy`, `oz` (m) and unit directions
+    /// `dx`, `dy`, `dz`, 16 each. One SIMD pass instead of 16 calls.
+    void generateRays16(const float* x,
+                        const float* y,
+                        float* ox,
+                        float* oy,
+                        float* oz,
+                        float* dx,
+                        float* dy,
+                        float* dz) const;
 
     /// Image position (x, y) in pixels of world point `p` and its depth along `forward` (m).
     /// Returns false when the point is behind the camera (perspective) or, orthographically,

@@ -3,6 +3,7 @@
 #include "core/Parallel.h"
 #include "render/DensityVolume.h"
 #include "render/LevelSetSurface.h"
+#include "render/OctahedralNormal.h"
 #include "render/Scene.h"
 
 #include <Eigen/Geometry>
@@ -152,15 +153,17 @@ float waterLobe(const Vec3f& nf, const Vec3f& l, const Vec3f& dir, float shinine
 
 }  // namespace
 
+/// What a ray hit. Left uninitialised on purpose (a packet holds 16 of them per sample):
+/// fillHit and traceLevelSet set every field, and nothing reads a Hit that neither filled.
 struct Renderer::Hit {
-    float t = inf;
-    unsigned geom = noHitId;
-    unsigned prim = 0;
-    Vec3f p = Vec3f::Zero();
-    Vec3f n = Vec3f::UnitZ();   ///< shading normal, outward
-    Vec3f ng = Vec3f::UnitZ();  ///< geometric normal, outward
-    int material = 0;
-    Vec3f albedo = Vec3f::Ones();
+    float t;
+    unsigned geom;
+    unsigned prim;
+    Vec3f p;
+    Vec3f n;   ///< shading normal, outward
+    Vec3f ng;  ///< geometric normal, outward
+    int material;
+    Vec3f albedo;
 };
 
 /// Per-thread state: the Embree context and counters.
@@ -208,6 +211,9 @@ void Renderer::fillHit(const Vec3f& org,
                        unsigned prim,
                        float u,
                        float v,
+                       float ngx,
+                       float ngy,
+                       float ngz,
                        Hit& h) const {
     h.t = t;
     h.geom = geom;
@@ -219,18 +225,18 @@ void Renderer::fillHit(const Vec3f& org,
     h.albedo = g.colours.empty() ? m.colour : g.colours[prim];
     switch (g.kind) {
         case Scene::Kind::mesh: {
-            const std::uint32_t* tri = g.triangles + 3 * std::size_t(prim);
-            const Eigen::Map<const Vec3f> v0(g.vertices + 3 * std::size_t(tri[0]));
-            const Eigen::Map<const Vec3f> v1(g.vertices + 3 * std::size_t(tri[1]));
-            const Eigen::Map<const Vec3f> v2(g.vertices + 3 * std::size_t(tri[2]));
-            const Vec3f c = (v1 - v0).cross(v2 - v0);
-            const float len = c.norm();
-            h.ng = len > 0.0f ? Vec3f(c / len) : Vec3f(-dir);
+            // Embree's Ng is (v1 - v0) x (v2 - v0): no vertex needs to be read. (Passed as
+            // floats: a Vec3f built from them by the caller stalls its load on the stores.)
+            const Vec3f ng(ngx, ngy, ngz);
+            const float len = ng.norm();
+            h.ng = len > 0.0f ? Vec3f(ng / len) : Vec3f(-dir);
             h.n = h.ng;
-            if (!g.normals.empty()) {
+            if (!g.cornerNormals.empty()) {
                 // Embree's barycentrics: p = (1 - u - v) v0 + u v1 + v v2.
-                const Vec3f n = (1.0f - u - v) * g.normals[tri[0]] + u * g.normals[tri[1]] +
-                                v * g.normals[tri[2]];
+                const std::uint32_t* c = g.cornerNormals.data() + 3 * std::size_t(prim);
+                const Vec3f n = (1.0f - u - v) * OctahedralNormal::decode(c[0]) +
+                                u * OctahedralNormal::decode(c[1]) +
+                                v * OctahedralNormal::decode(c[2]);
                 const float nl = n.norm();
                 if (nl > 0.0f) {
                     h.n = n / nl;
@@ -274,7 +280,8 @@ bool Renderer::intersect(const Vec3f& org, const Vec3f& dir, float tMax, Hit& h,
     ++c.stats.secondaryRays;
     bool hit = false;
     if (rh.hit.geomID != RTC_INVALID_GEOMETRY_ID) {
-        fillHit(org, dir, rh.ray.tfar, rh.hit.geomID, rh.hit.primID, rh.hit.u, rh.hit.v, h);
+        fillHit(org, dir, rh.ray.tfar, rh.hit.geomID, rh.hit.primID, rh.hit.u, rh.hit.v,
+                rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z, h);
         hit = true;
     }
     if (levelSet_ && traceLevelSet(org, dir, hit ? h.t : tMax, h, c)) {
@@ -467,6 +474,8 @@ void Renderer::renderTile(
                 Vec3f dir[packetSize];
                 float vrow[packetSize];
                 Rng rngs[packetSize];
+                alignas(64) float sx[packetSize];
+                alignas(64) float sy[packetSize];
                 for (int i = 0; i < packetSize; ++i) {
                     const int px = bx + i % packetSide;
                     const int py = by + i / packetSide;
@@ -480,28 +489,25 @@ void Renderer::renderTile(
                     rh.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
                     rh.hit.primID[i] = RTC_INVALID_GEOMETRY_ID;
                     rh.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
-                    if (!valid[i]) {
-                        org[i].setZero();
-                        dir[i] = Vec3f::UnitZ();
-                        rh.ray.org_x[i] = rh.ray.org_y[i] = rh.ray.org_z[i] = 0.0f;
-                        rh.ray.dir_x[i] = rh.ray.dir_y[i] = 0.0f;
-                        rh.ray.dir_z[i] = 1.0f;
-                        continue;
-                    }
-                    const std::uint64_t pixel =
-                        std::uint64_t(py) * std::uint64_t(W) + std::uint64_t(px);
-                    rngs[i] = Rng(pixel * 0x9E3779B97F4A7C15ULL + std::uint64_t(s), options_.seed);
                     float dx = 0.5f;
                     float dy = 0.5f;
-                    pattern.position(s, rngs[i], options_.jitter, dx, dy);
-                    camera.generateRay(float(px) + dx, float(py) + dy, org[i], dir[i]);
-                    vrow[i] = (float(py) + dy) / float(H);
-                    rh.ray.org_x[i] = org[i].x();
-                    rh.ray.org_y[i] = org[i].y();
-                    rh.ray.org_z[i] = org[i].z();
-                    rh.ray.dir_x[i] = dir[i].x();
-                    rh.ray.dir_y[i] = dir[i].y();
-                    rh.ray.dir_z[i] = dir[i].z();
+                    if (valid[i]) {
+                        const std::uint64_t pixel =
+                            std::uint64_t(py) * std::uint64_t(W) + std::uint64_t(px);
+                        rngs[i] =
+                            Rng(pixel * 0x9E3779B97F4A7C15ULL + std::uint64_t(s), options_.seed);
+                        pattern.position(s, rngs[i], options_.jitter, dx, dy);
+                    }
+                    // A lane outside the tile gets a ray too (a finite one, never traced).
+                    sx[i] = float(px) + dx;
+                    sy[i] = float(py) + dy;
+                    vrow[i] = sy[i] / float(H);
+                }
+                camera.generateRays16(sx, sy, rh.ray.org_x, rh.ray.org_y, rh.ray.org_z,
+                                      rh.ray.dir_x, rh.ray.dir_y, rh.ray.dir_z);
+                for (int i = 0; i < packetSize; ++i) {
+                    org[i] = Vec3f(rh.ray.org_x[i], rh.ray.org_y[i], rh.ray.org_z[i]);
+                    dir[i] = Vec3f(rh.ray.dir_x[i], rh.ray.dir_y[i], rh.ray.dir_z[i]);
                 }
                 if (options_.packets) {
                     scene_.intersect16(valid, &c.coherent, rh);
@@ -532,9 +538,23 @@ void Renderer::renderTile(
                         rh.hit.primID[i] = one.hit.primID;
                         rh.hit.u[i] = one.hit.u;
                         rh.hit.v[i] = one.hit.v;
+                        rh.hit.Ng_x[i] = one.hit.Ng_x;
+                        rh.hit.Ng_y[i] = one.hit.Ng_y;
+                        rh.hit.Ng_z[i] = one.hit.Ng_z;
                     }
                 }
 
+                // The packet's hit records (packed corner normals) are cold: ask for all of
+                // them at once, so that their cache misses overlap instead of queueing.
+                for (int i = 0; i < packetSize; ++i) {
+                    if (valid[i] && rh.hit.geomID[i] != RTC_INVALID_GEOMETRY_ID) {
+                        const Scene::Geometry& g = scene_.geometry(rh.hit.geomID[i]);
+                        if (!g.cornerNormals.empty()) {
+                            __builtin_prefetch(g.cornerNormals.data() +
+                                               3 * std::size_t(rh.hit.primID[i]));
+                        }
+                    }
+                }
                 Hit hits[packetSize];
                 bool hit[packetSize];
                 Vec3f Lvol[packetSize];
@@ -551,7 +571,8 @@ void Renderer::renderTile(
                     ++c.stats.cameraRays;
                     if (rh.hit.geomID[i] != RTC_INVALID_GEOMETRY_ID) {
                         fillHit(org[i], dir[i], rh.ray.tfar[i], rh.hit.geomID[i], rh.hit.primID[i],
-                                rh.hit.u[i], rh.hit.v[i], hits[i]);
+                                rh.hit.u[i], rh.hit.v[i], rh.hit.Ng_x[i], rh.hit.Ng_y[i],
+                                rh.hit.Ng_z[i], hits[i]);
                         hit[i] = true;
                     }
                     if (levelSet_ &&

@@ -108,6 +108,9 @@ private:
                  unsigned prim,
                  float u,
                  float v,
+                 float ngx,
+                 float ngy,
+                 float ngz,
                  Hit& h) const;
     void renderTile(const Camera& camera, int tx, int ty, RenderOutput& out, Context& c) const;
 

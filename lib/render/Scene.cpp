@@ -1,7 +1,9 @@
 #include "render/Scene.h"
 
 #include "core/Error.h"
+#include "core/Parallel.h"
 #include "geometry/TriangleMesh.h"
+#include "render/OctahedralNormal.h"
 
 #include <string>
 
@@ -40,25 +42,22 @@ const char* errorName(RTCError e) {
     }
 }
 
-/// Embree intersection filter of a culled mesh: rejects the hits on the culled side. The face
-/// normal is the outward (v1 - v0) x (v2 - v0), as the renderer's shading uses.
+/// Embree intersection filter of a culled mesh: rejects the hits on the culled side. Embree's
+/// geometric normal Ng is (v1 - v0) x (v2 - v0), unnormalised (its API's convention: front
+/// faces are counter-clockwise), the outward normal the renderer's shading uses; reading it
+/// from the hit spares the filter the triangle's indices and vertices.
 void cullFilter(const RTCFilterFunctionNArguments* args) {
     const auto* g = static_cast<const Scene::Geometry*>(args->geometryUserPtr);
+    const bool front = g->culling == Scene::Culling::front;
     for (unsigned i = 0; i < args->N; ++i) {
         if (args->valid[i] != -1) {
             continue;
         }
-        const std::uint32_t* tri =
-            g->triangles + 3 * std::size_t(RTCHitN_primID(args->hit, args->N, i));
-        const float* v0 = g->vertices + 3 * std::size_t(tri[0]);
-        const float* v1 = g->vertices + 3 * std::size_t(tri[1]);
-        const float* v2 = g->vertices + 3 * std::size_t(tri[2]);
-        const Vec3f e1(v1[0] - v0[0], v1[1] - v0[1], v1[2] - v0[2]);
-        const Vec3f e2(v2[0] - v0[0], v2[1] - v0[1], v2[2] - v0[2]);
-        const Vec3f d(RTCRayN_dir_x(args->ray, args->N, i), RTCRayN_dir_y(args->ray, args->N, i),
-                      RTCRayN_dir_z(args->ray, args->N, i));
-        const float facing = e1.cross(e2).dot(d);  // < 0: the ray meets the front face
-        if (g->culling == Scene::Culling::front ? facing < 0.0f : facing > 0.0f) {
+        const float facing =  // < 0: the ray meets the front face
+            RTCHitN_Ng_x(args->hit, args->N, i) * RTCRayN_dir_x(args->ray, args->N, i) +
+            RTCHitN_Ng_y(args->hit, args->N, i) * RTCRayN_dir_y(args->ray, args->N, i) +
+            RTCHitN_Ng_z(args->hit, args->N, i) * RTCRayN_dir_z(args->ray, args->N, i);
+        if (front ? facing < 0.0f : facing > 0.0f) {
             args->valid[i] = 0;
         }
     }
@@ -72,13 +71,13 @@ Scene::Scene(BuildQuality quality) : quality_(quality) {
         throw Error(std::string("Embree: cannot create a device: ") +
                     errorName(rtcGetDeviceError(nullptr)));
     }
-    scenes_[0] = rtcNewScene(device_);
-    scenes_[1] = rtcNewScene(device_);
+    all_ = rtcNewScene(device_);
+    solid_ = rtcNewScene(device_);
     checkDevice("rtcNewScene");
 }
 
 Scene::~Scene() {
-    for (RTCScene s : scenes_) {
+    for (RTCScene s : {all_, solid_}) {
         if (s) {
             rtcReleaseScene(s);
         }
@@ -110,14 +109,16 @@ void Scene::attach(RTCGeometry g, Geometry info, bool castsShadow, bool water) {
         rtcSetGeometryIntersectFilterFunction(g, cullFilter);
     }
     rtcCommitGeometry(g);
-    const int s = water ? 1 : 0;
-    const unsigned id = rtcAttachGeometry(scenes_[s], g);
+    const unsigned id = rtcAttachGeometry(all_, g);
+    if (!water) {
+        rtcAttachGeometry(solid_, g);
+        ++solidCount_;
+    }
     rtcReleaseGeometry(g);
     checkDevice("attach geometry");
-    if (id != global_[s].size()) {
+    if (id != geometries_.size()) {
         throw Error("Embree: unexpected geometry id " + std::to_string(id));
     }
-    global_[s].push_back(unsigned(geometries_.size()));
     primitives_ += entry->count;
     geometries_.push_back(std::move(entry));
 }
@@ -172,7 +173,19 @@ unsigned Scene::addMesh(std::span<const Vec3f> vertices,
     info.material = material;
     info.vertices = v;
     info.triangles = t;
-    info.normals.assign(normals.begin(), normals.end());
+    if (!normals.empty()) {
+        std::vector<std::uint32_t> packed(normals.size());
+        parallelFor(0, std::int64_t(normals.size()), [&](std::int64_t i) {
+            packed[std::size_t(i)] = OctahedralNormal::encode(normals[std::size_t(i)]);
+        });
+        info.cornerNormals.resize(3 * triangles.size());
+        parallelFor(0, std::int64_t(triangles.size()), [&](std::int64_t i) {
+            for (int k = 0; k < 3; ++k) {
+                info.cornerNormals[3 * std::size_t(i) + k] =
+                    packed[std::size_t(triangles[std::size_t(i)][k])];
+            }
+        });
+    }
     info.count = triangles.size();
     info.culling = culling;
     const bool water = materials_[material].type == Material::Type::water;
@@ -240,7 +253,7 @@ unsigned Scene::addPoints(Kind kind,
 }
 
 void Scene::commit() {
-    for (RTCScene s : scenes_) {
+    for (RTCScene s : {all_, solid_}) {
         rtcSetSceneBuildQuality(s, toEmbree(quality_));
         rtcCommitScene(s);
     }
@@ -248,57 +261,22 @@ void Scene::commit() {
 }
 
 void Scene::intersect(RTCIntersectContext* context, RTCRayHit& rh) const {
-    unsigned solid = RTC_INVALID_GEOMETRY_ID;
-    if (!global_[0].empty()) {
-        rtcIntersect1(scenes_[0], context, &rh);
-        solid = rh.hit.geomID;
-    }
-    const float tSolid = rh.ray.tfar;
-    if (!global_[1].empty()) {
-        rtcIntersect1(scenes_[1], context, &rh);
-    }
-    // A water hit shortened the ray; otherwise the solid hit (if any) stands.
-    if (rh.ray.tfar < tSolid) {
-        rh.hit.geomID = global_[1][rh.hit.geomID];
-    } else if (solid != RTC_INVALID_GEOMETRY_ID) {
-        rh.hit.geomID = global_[0][solid];
-    }
+    rtcIntersect1(all_, context, &rh);
 }
 
 void Scene::intersect16(const int* valid, RTCIntersectContext* context, RTCRayHit16& rh) const {
-    alignas(64) unsigned solid[16];
-    alignas(64) float tSolid[16];
-    if (!global_[0].empty()) {
-        rtcIntersect16(valid, scenes_[0], context, &rh);
-    }
-    for (int i = 0; i < 16; ++i) {
-        solid[i] = rh.hit.geomID[i];
-        tSolid[i] = rh.ray.tfar[i];
-    }
-    if (!global_[1].empty()) {
-        rtcIntersect16(valid, scenes_[1], context, &rh);
-    }
-    for (int i = 0; i < 16; ++i) {
-        if (!valid[i]) {
-            continue;
-        }
-        if (rh.ray.tfar[i] < tSolid[i]) {
-            rh.hit.geomID[i] = global_[1][rh.hit.geomID[i]];
-        } else if (solid[i] != RTC_INVALID_GEOMETRY_ID) {
-            rh.hit.geomID[i] = global_[0][solid[i]];
-        }
-    }
+    rtcIntersect16(valid, all_, context, &rh);
 }
 
 void Scene::occluded(RTCIntersectContext* context, RTCRay& ray) const {
-    if (!global_[0].empty()) {
-        rtcOccluded1(scenes_[0], context, &ray);
+    if (solidCount_ > 0) {
+        rtcOccluded1(solid_, context, &ray);
     }
 }
 
 void Scene::occluded16(const int* valid, RTCIntersectContext* context, RTCRay16& ray) const {
-    if (!global_[0].empty()) {
-        rtcOccluded16(valid, scenes_[0], context, &ray);
+    if (solidCount_ > 0) {
+        rtcOccluded16(valid, solid_, context, &ray);
     }
 }
 

@@ -28,6 +28,13 @@ namespace spindrift::render {
 /// wants BuildQuality::low: Embree's Morton builder takes about a quarter of the time of the
 /// medium (SAH) builder, for slightly slower traversal. Water geometries carry no shadow-ray mask
 /// bit: water refracts sunlight instead of blocking it, and caustics are beyond this renderer.
+///
+/// Two Embree scenes hold the geometries: one with all of them, for camera and secondary rays
+/// (one traversal per ray: tracing a solid scene and then a water scene cost an API call, a ray
+/// set-up and a second traversal each, 7% of the shaded water benchmark's CPU time), and one
+/// without water, for shadow rays, which so never traverse the fluid surface (a mask test only
+/// comes at the leaves). A solid geometry is attached to both, so its BVH is built twice; water,
+/// the large and changing mesh, once.
 class Scene {
 public:
     enum class BuildQuality { low, medium, high };
@@ -47,10 +54,14 @@ public:
         int material = 0;
         const float* vertices = nullptr;           ///< mesh: #V x 3 (Embree buffer); points: #P x 4
         const std::uint32_t* triangles = nullptr;  ///< mesh: #T x 3 (Embree buffer)
-        std::vector<Vec3f> normals;                ///< mesh: #V unit normals, or empty (flat)
-        std::vector<Vec3f> colours;                ///< points: #P linear RGB, or empty (material)
-        std::size_t count = 0;                     ///< #triangles or #points
-        Culling culling = Culling::none;           ///< mesh: faces camera rays ignore
+        /// mesh: #T x 3 vertex normals, each triangle's three corners in order, packed by
+        /// OctahedralNormal; empty: shaded flat. Per triangle, so that shading a hit reads one
+        /// 12-byte record (the vertex buffer and indices are not needed: Embree gives the
+        /// geometric normal).
+        std::vector<std::uint32_t> cornerNormals;
+        std::vector<Vec3f> colours;       ///< points: #P linear RGB, or empty (material)
+        std::size_t count = 0;            ///< #triangles or #points
+        Culling culling = Culling::none;  ///< mesh: faces camera rays ignore
     };
 
     explicit Scene(BuildQuality quality = BuildQuality::low);
@@ -92,7 +103,7 @@ public:
     /// spindrift::Error carrying Embree's message when the build fails.
     void commit();
 
-    /// Nearest hit in both scenes; `geomID` becomes the global geometry id.
+    /// Nearest hit; `geomID` is the index of geometry().
     void intersect(RTCIntersectContext* context, RTCRayHit& rayHit) const;
     /// As intersect, for the lanes of `valid` (-1 active, 0 inactive).
     void intersect16(const int* valid, RTCIntersectContext* context, RTCRayHit16& rayHit) const;
@@ -100,7 +111,7 @@ public:
     void occluded(RTCIntersectContext* context, RTCRay& ray) const;
     void occluded16(const int* valid, RTCIntersectContext* context, RTCRay16& ray) const;
     /// The non-water Embree scene (everything that can cast a shadow).
-    RTCScene solidHandle() const { return scenes_[0]; }
+    RTCScene solidHandle() const { return solid_; }
     const Geometry& geometry(unsigned id) const { return *geometries_[id]; }
     std::size_t geometryCount() const { return geometries_.size(); }
     const Material& material(int index) const { return materials_[std::size_t(index)]; }
@@ -116,8 +127,9 @@ private:
 
     BuildQuality quality_;
     RTCDevice device_ = nullptr;
-    RTCScene scenes_[2] = {nullptr, nullptr};  ///< solid, water
-    std::vector<unsigned> global_[2];          ///< local geometry id -> global id, per scene
+    RTCScene all_ = nullptr;      ///< every geometry; its geometry ids are geometries_' indices
+    RTCScene solid_ = nullptr;    ///< everything but water: what shadow rays can hit
+    std::size_t solidCount_ = 0;  ///< geometries in solid_
     /// Stable addresses: Embree's filter callbacks hold a pointer to their geometry's entry.
     std::vector<std::unique_ptr<Geometry>> geometries_;
     std::vector<Material> materials_;

@@ -65,6 +65,33 @@ TEST(Camera, OrthographicRaysAreParallelAndSpanTheViewHeight) {
     EXPECT_NEAR(cam.pixelsPerMetre(123.0f), 100.0f, 1e-4f);
 }
 
+TEST(Camera, SixteenRaysAtOnceMatchOneByOne) {
+    for (const Camera& cam :
+         {Camera::perspective({1, -3, 2}, {0.2f, 0.1f, 0.3f}, {0, 0, 1}, 50.0f, 640, 360),
+          Camera::orthographic({0, 0, 5}, {0, 0, 0}, {0, 1, 0}, 3.0f, 640, 360)}) {
+        float x[16];
+        float y[16];
+        for (int i = 0; i < 16; ++i) {
+            x[i] = 40.0f * float(i) + 0.37f;
+            y[i] = 359.0f - 22.5f * float(i);
+        }
+        float ox[16], oy[16], oz[16], dx[16], dy[16], dz[16];
+        cam.generateRays16(x, y, ox, oy, oz, dx, dy, dz);
+        for (int i = 0; i < 16; ++i) {
+            Vec3f o;
+            Vec3f d;
+            cam.generateRay(x[i], y[i], o, d);
+            // The same arithmetic; only the compiler's fused multiply-adds may round apart.
+            EXPECT_NEAR(ox[i], o.x(), 1e-6f);
+            EXPECT_NEAR(oy[i], o.y(), 1e-6f);
+            EXPECT_NEAR(oz[i], o.z(), 1e-6f);
+            EXPECT_NEAR(dx[i], d.x(), 1e-6f);
+            EXPECT_NEAR(dy[i], d.y(), 1e-6f);
+            EXPECT_NEAR(dz[i], d.z(), 1e-6f);
+        }
+    }
+}
+
 TEST(Camera, RejectsDegenerateSettings) {
     EXPECT_THROW(Camera::perspective({0, 0, 0}, {0, 0, 0}, {0, 0, 1}, 40, 10, 10), Error);
     EXPECT_THROW(Camera::perspective({0, 0, 0}, {0, 0, 1}, {0, 0, 1}, 40, 10, 10), Error);
