@@ -3,6 +3,7 @@
 #include "core/Case.h"
 #include "core/Error.h"
 #include "core/FieldIO.h"
+#include "core/Parallel.h"
 #include "geometry/PlyReader.h"
 #include "render/ColorLegend.h"
 #include "render/ColorMap.h"
@@ -16,6 +17,7 @@
 #include <chrono>
 #include <cmath>
 #include <fstream>
+#include <future>
 #include <map>
 #include <memory>
 
@@ -350,9 +352,16 @@ std::vector<ViewResult> CaseRenderer::render(const Instant& t,
     shared.load = since(t0);
 
     const Environment env(settings_.sky, settings_.sun, settings_.background);
+    // The volume's per-frame cache is built while the scene below is (Embree's BVH build is
+    // mostly serial here: 0.43 s on two threads against 0.49 s on one for a 2M-triangle
+    // surface); joined before the first view renders.
+    std::future<void> volumeReady;
     if (volume) {
-        volume->prepare(settings_.volume.settings, env);
-        shared.volume = volume->prepareSeconds();
+        const int threads = threadCount();
+        volumeReady = std::async(std::launch::async, [&, threads] {
+            setThreadCount(threads);  // OpenMP's thread count is per thread
+            volume->prepare(settings_.volume.settings, env);
+        });
     }
 
     // Particle colours, once per frame.
@@ -454,6 +463,10 @@ std::vector<ViewResult> CaseRenderer::render(const Instant& t,
                       (view->draws(Layer::whitewater) ? foam.size() : 0) +
                       (view->draws(Layer::screenSpace) ? previewPositions.size() : 0);
 
+        if (volumeReady.valid()) {
+            volumeReady.get();  // rethrows what the preparation threw
+            shared.volume = volume->prepareSeconds();
+        }
         RenderOptions options = settings_.options;
         if (view->samples > 0) {
             options.samples = view->samples;

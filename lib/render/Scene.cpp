@@ -5,6 +5,7 @@
 #include "geometry/TriangleMesh.h"
 #include "render/OctahedralNormal.h"
 
+#include <atomic>
 #include <string>
 
 namespace spindrift::render {
@@ -150,22 +151,37 @@ unsigned Scene::addMesh(std::span<const Vec3f> vertices,
         checkDevice("mesh buffers");
         throw Error("Embree: cannot allocate mesh buffers");
     }
-    for (std::size_t i = 0; i < vertices.size(); ++i) {
-        v[3 * i] = vertices[i].x();
-        v[3 * i + 1] = vertices[i].y();
-        v[3 * i + 2] = vertices[i].z();
-        bounds_.extend(vertices[i].cast<double>());
+    // Copied in parallel: the first touch of Embree's new buffers (page faults) is most of it.
+    parallelFor(0, std::int64_t(vertices.size()), [&](std::int64_t i) {
+        v[3 * i] = vertices[std::size_t(i)].x();
+        v[3 * i + 1] = vertices[std::size_t(i)].y();
+        v[3 * i + 2] = vertices[std::size_t(i)].z();
+    });
+    for (const Vec3f& p : vertices) {
+        bounds_.extend(p.cast<double>());
     }
     const auto nv = std::int64_t(vertices.size());
-    for (std::size_t i = 0; i < triangles.size(); ++i) {
+    const auto valid = [nv](int idx) { return idx >= 0 && idx < nv; };
+    std::atomic<bool> bad{false};
+    parallelFor(0, std::int64_t(triangles.size()), [&](std::int64_t i) {
         for (int k = 0; k < 3; ++k) {
-            const int idx = triangles[i][k];
-            if (idx < 0 || idx >= nv) {
-                rtcReleaseGeometry(g);
-                throw Error("render scene: triangle " + std::to_string(i) + " has vertex index " +
-                            std::to_string(idx) + ", expected 0.." + std::to_string(nv - 1));
+            const int idx = triangles[std::size_t(i)][k];
+            if (!valid(idx)) {
+                bad.store(true, std::memory_order_relaxed);
             }
             t[3 * i + k] = std::uint32_t(idx);
+        }
+    });
+    if (bad) {
+        for (std::size_t i = 0; i < triangles.size(); ++i) {
+            for (int k = 0; k < 3; ++k) {
+                if (!valid(triangles[i][k])) {
+                    rtcReleaseGeometry(g);
+                    throw Error("render scene: triangle " + std::to_string(i) +
+                                " has vertex index " + std::to_string(triangles[i][k]) +
+                                ", expected 0.." + std::to_string(nv - 1));
+                }
+            }
         }
     }
     Geometry info;

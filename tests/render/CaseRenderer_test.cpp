@@ -4,6 +4,7 @@
 #include "core/Case.h"
 #include "core/Dictionary.h"
 #include "core/Error.h"
+#include "render/DensityVolume.h"
 #include "render/Image.h"
 #include "render/RenderSettings.h"
 #include "render/TestMeshes.h"
@@ -13,6 +14,7 @@
 #include <cmath>
 #include <fstream>
 #include <string>
+#include <vector>
 
 namespace spindrift::render {
 namespace {
@@ -94,6 +96,46 @@ views { top { camera { type orthographic; position (0 0 5); lookAt (0 0 0); up (
     std::ifstream list(results[0].file.parent_path() / "top.ffconcat");
     std::string text((std::istreambuf_iterator<char>(list)), std::istreambuf_iterator<char>());
     EXPECT_NE(text.find("file 'top_0.5.exr'"), std::string::npos) << text;
+}
+
+TEST(CaseRenderer, VolumeFrameTransmitsTheBackgroundThroughTheBlock) {
+    // A block of density 1, n voxels deep, absorbing only, against a white background with no
+    // sky or sun, seen straight through orthographically: the centre pixel is exp(-sigma n h)
+    // (the trilinear density falls to zero over one voxel at each face, so the block's optical
+    // depth is sigma n h). The volume's per-frame cache is built while the scene is (the two
+    // overlap): the frame must not depend on that, so two renders write the same bytes.
+    spindrift::test::TestDir dir;
+    const int n = 10;
+    const float h = 0.1f;
+    std::vector<float> ones(std::size_t(n * n * n), 1.0f);
+    DensityVolume::fromDense(Vec3f::Zero(), h, {n, n, n}, ones)
+        ->write(dir / "0.5/surface/density.vdb");
+    const Case run(dir.path());
+    CaseRenderer renderer(run, settingsFor(R"(
+format exr; samples 4;
+background { type uniform; colour (1 1 1); }
+sky { intensity 0; }
+sun { intensity 0; }
+volume { absorption (2 2 2); scattering (0 0 0); emission (0 0 0); }
+views { through { camera { type orthographic; position (0.45 0.45 5); lookAt (0.45 0.45 0);
+                           up (0 1 0); height 2; resolution (32 32); } draw (volume); } }
+)"));
+    const auto& view = renderer.settings().views.at(0);
+    const auto first = renderer.render(Instant{0.5, "0.5"}, {&view}, 0);
+    ASSERT_EQ(first.size(), 1u);
+    const Image img = Image::readExr(first[0].file);
+    const float expected = std::exp(-2.0f * float(n) * h);
+    // 1%: the jittered one-voxel steps through the two faces' linear ramps, and half floats.
+    EXPECT_NEAR(img.at(16, 16).x(), expected, 0.01f * expected);
+    EXPECT_NEAR(img.at(0, 0).x(), 1.0f, 1e-3f);  // the corner misses the block: background
+    const std::string bytes = [&] {
+        std::ifstream in(first[0].file, std::ios::binary);
+        return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    }();
+    const auto second = renderer.render(Instant{0.5, "0.5"}, {&view}, 0);
+    std::ifstream again(second[0].file, std::ios::binary);
+    EXPECT_EQ(bytes, std::string((std::istreambuf_iterator<char>(again)),
+                                 std::istreambuf_iterator<char>()));
 }
 
 TEST(CaseRenderer, MissingWallsNameWhatMakesThem) {

@@ -1,14 +1,18 @@
 #include "render/Renderer.h"
 
+#include "core/Error.h"
 #include "render/Scene.h"
 #include "render/TestMeshes.h"
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <numbers>
 #include <random>
+#include <string>
+#include <vector>
 
 namespace spindrift::render {
 namespace {
@@ -367,6 +371,25 @@ TEST(Renderer, DiffuseFloorUnderSunMatchesLambert) {
     EXPECT_FLOAT_EQ(s.image.at(int(px), int(py)).x(), 0.0f);
     ASSERT_TRUE(cam.project({0.6f, 0, 0}, px, py, depth));
     EXPECT_NEAR(s.image.at(int(px), int(py)).x(), 3.0f / pi, 1e-5f);
+}
+
+TEST(Scene, MeshWithAVertexIndexOutOfRangeIsAnErrorNamingTheTriangle) {
+    // The indices are checked in the parallel copy into Embree's buffer: the message still
+    // names the first bad triangle, its index and the valid range.
+    Scene scene;
+    const int m = scene.addMaterial(Material::diffuse({0.5f, 0.5f, 0.5f}));
+    const std::vector<Vec3f> vertices{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+    std::vector<std::array<int, 3>> triangles(1000, {0, 1, 2});
+    triangles[700] = {0, 3, 2};
+    triangles[900] = {-1, 1, 2};
+    try {
+        scene.addMesh(vertices, triangles, {}, m);
+        FAIL() << "no error";
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find("triangle 700 has vertex index 3, expected 0..2"),
+                  std::string::npos)
+            << e.what();
+    }
 }
 
 }  // namespace
