@@ -431,15 +431,8 @@ void FluidSystem::pressure(const K& k,
         Real sx, sy, sz;
         pv.fluidGradientSum(
             i, k, m, [&](const NeighbourPair& ij, Real) { return qi + q[ij.j]; }, sx, sy, sz);
-        if (pv.coupled && qi != 0) {
-            Real bx, by, bz;
-            pv.wallGradientSum(i, k, bx, by, bz);
-            // Mirrored: p_b = p_i and rho_b = rho_i, so the symmetric sum's two terms are
-            // equal and the wall acts as fluid of the same pressure would.
-            sx += 2 * qi * bx;
-            sy += 2 * qi * by;
-            sz += 2 * qi * bz;
-        }
+        // Mirrored: p_b = p_i and rho_b = rho_i, so the symmetric sum's two terms are equal.
+        pv.addMirroredWallGradient(i, k, qi, sx, sy, sz);
         AX[i] -= sx;
         AY[i] -= sy;
         AZ[i] -= sz;

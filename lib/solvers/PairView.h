@@ -151,6 +151,24 @@ struct PairView {
         sz = z;
     }
 
+    /// Adds 2 c_i sum_b psi_b grad W_ib to (sx, sy, sz): the walls' term of a symmetric pair
+    /// sum (c_i + c_b) grad W_ib with the particle's own c mirrored onto the walls (c_b = c_i;
+    /// Akinci et al. 2012 keep c_i once), so that a wall acts as fluid of the same value
+    /// would. c: p_i / rho_i^2 for a pressure force, lambda_i for PBF's corrections. Nothing
+    /// is added where the walls are not coupled or c_i is 0.
+    template <class K>
+    void addMirroredWallGradient(
+        std::int64_t i, const K& k, Real c, Real& sx, Real& sy, Real& sz) const {
+        if (!coupled || c == 0) {
+            return;
+        }
+        Real bx, by, bz;
+        wallGradientSum(i, k, bx, by, bz);
+        sx += 2 * c * bx;
+        sy += 2 * c * by;
+        sz += 2 * c * bz;
+    }
+
     /// The same view with the fluid positions taken from (PX, PY, PZ) instead (e.g.
     /// predicted positions over the current lists).
     PairView withPositions(const Real* PX, const Real* PY, const Real* PZ) const {

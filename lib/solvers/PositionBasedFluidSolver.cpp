@@ -168,15 +168,9 @@ void PositionBasedFluidSolver::corrections(const K& kernel, const FluidSystem& s
                 return l;
             },
             sx, sy, sz);
-        if (pv.coupled && li != 0) {
-            Real wx, wy, wz;
-            pv.wallGradientSum(i, kernel, wx, wy, wz);
-            // Mirrored, lambda_b = lambda_i, as the fluid pairs' lambda_i + lambda_j: with the
-            // one-sided term a resting column creeps into lattice-cell walls.
-            sx += 2 * li * wx;
-            sy += 2 * li * wy;
-            sz += 2 * li * wz;
-        }
+        // Mirrored, lambda_b = lambda_i, as the fluid pairs' lambda_i + lambda_j: with the
+        // one-sided term a resting column creeps into lattice-cell walls.
+        pv.addMirroredWallGradient(i, kernel, li, sx, sy, sz);
         DX[i] = sx * invRho0;
         DY[i] = sy * invRho0;
         DZ[i] = sz * invRho0;

@@ -60,6 +60,18 @@ TEST(BoundarySampler, KernelIsNormalised) {
         planeIntegral(H), 1e-6);
 }
 
+// The floor z = 0 sampled on the lattice of spacing s, `layers` deep, with support H, over
+// the square |x|, |y| <= half.
+BoundaryParticles sampledFloor(double s, int layers, double H, double half) {
+    const HalfSpace floor(Vec3d(0, 0, 0), Vec3d(0, 0, 1));
+    BoundarySamplingOptions o;
+    o.spacing = s;
+    o.layers = layers;
+    o.support = H;
+    o.clip = BoundingBox(Vec3d(-half, -half, -layers * s), Vec3d(half, half, 0.01));
+    return sampleBoundary(floor, o);
+}
+
 TEST(BoundarySampler, FlatWallKernelSumsAreThePlaneAndHalfLatticeSums) {
     // The scale of the volumes, checked against what the sums must be: one layer sums to the
     // plane integral over s^2 (the cubic spline is C2, so the lattice sum at H = 2s..4s is
@@ -84,13 +96,7 @@ TEST(BoundarySampler, FlatWallParticlesHaveTheLatticeCellVolume) {
     for (int layers : {1, 2, 3}) {
         for (double factor : {2.0, 3.0, 4.0}) {
             const double H = factor * s;
-            const HalfSpace floor(Vec3d(0, 0, 0), Vec3d(0, 0, 1));
-            BoundarySamplingOptions o;
-            o.spacing = s;
-            o.layers = layers;
-            o.support = H;
-            o.clip = BoundingBox(Vec3d(-1, -1, -layers * s), Vec3d(1, 1, 0.01));
-            const BoundaryParticles b = sampleBoundary(floor, o);
+            const BoundaryParticles b = sampledFloor(s, layers, H, 1);
             ASSERT_EQ(b.size(), static_cast<std::size_t>(layers) * 41u * 41u);
             int interior = 0;
             for (std::size_t i = 0; i < b.size(); ++i) {
@@ -114,13 +120,7 @@ TEST(BoundarySampler, FluidOnTheLatticeStartsAtRestDensityNextToTheWall) {
     for (double factor : {2.0, 3.0, 4.0}) {
         const double H = factor * s;
         const int layers = static_cast<int>(std::ceil(factor));
-        const HalfSpace floor(Vec3d(0, 0, 0), Vec3d(0, 0, 1));
-        BoundarySamplingOptions o;
-        o.spacing = s;
-        o.layers = layers;
-        o.support = H;
-        o.clip = BoundingBox(Vec3d(-0.5, -0.5, -layers * s), Vec3d(0.5, 0.5, 0.01));
-        const BoundaryParticles b = sampleBoundary(floor, o);
+        const BoundaryParticles b = sampledFloor(s, layers, H, 0.5);
         for (int height = 1; height <= layers + 1; ++height) {
             const Vec3d x(0, 0, height * s);
             double sum = 0;
