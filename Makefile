@@ -34,7 +34,12 @@ $(BUILD_DIR)/build.ninja:
 build: $(BUILD_DIR)/build.ninja
 	cmake --build $(BUILD_DIR) -j $(JOBS)
 
-# Idempotent: only installs what dpkg does not already have.
+# Installs what dpkg does not already have, then brings the interop tools and the libraries
+# their readers parse our files with up to the distribution's current version, as a fresh
+# machine has them: libexpat1's security updates once broke ParaView's reading of our
+# .vtp files on new machines only (issue 14), while machines set up earlier passed.
+# Without root or password-less sudo, or offline, the upgrade is skipped with a warning.
+DEPS_CURRENT = $(DEPS_INTEROP) libexpat1
 deps:
 	@missing=$$(for p in $(DEPS_BUILD) $(DEPS_INTEROP); do \
 	    dpkg-query -W -f='$${Status}\n' $$p 2>/dev/null | grep -q 'install ok installed' || echo $$p; \
@@ -44,6 +49,14 @@ deps:
 	  $(SUDO) apt-get update -qq && \
 	  DEBIAN_FRONTEND=noninteractive $(SUDO) apt-get install -y -qq --no-install-recommends $$missing; \
 	else echo "make deps: all packages present"; fi
+	@if [ -z "$(DEPS_CURRENT)" ]; then exit 0; fi; \
+	if [ -n "$(SUDO)" ] && ! sudo -n true 2>/dev/null; then \
+	  echo "make deps: warning: not root, so $(DEPS_CURRENT) were not brought up to date"; \
+	elif $(SUDO) apt-get update -qq 2>/dev/null && \
+	  DEBIAN_FRONTEND=noninteractive $(SUDO) apt-get install -y -qq --only-upgrade \
+	    --no-install-recommends $(DEPS_CURRENT) >/dev/null; then \
+	  echo "make deps: current: $$(dpkg-query -W -f='$${Package} $${Version}  ' paraview libexpat1)"; \
+	else echo "make deps: warning: apt-get could not bring $(DEPS_CURRENT) up to date (offline?)"; fi
 
 test: deps build
 	ctest --test-dir $(BUILD_DIR) --output-on-failure --no-tests=error -j $(JOBS)
@@ -62,7 +75,7 @@ FUZZ_DIR ?= build-fuzz
 FUZZ_SECONDS ?= 600
 DEPS_FUZZ = clang libclang-rt-14-dev libomp-14-dev
 fuzz:
-	@$(MAKE) --no-print-directory deps DEPS_BUILD="$(DEPS_FUZZ)" DEPS_INTEROP=
+	@$(MAKE) --no-print-directory deps DEPS_BUILD="$(DEPS_FUZZ)" DEPS_INTEROP= DEPS_CURRENT=
 	cmake -S . -B $(FUZZ_DIR) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSPINDRIFT_FUZZ=ON \
 	      -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ -DPORTABLE=ON
 	cmake --build $(FUZZ_DIR) -j $(JOBS) --target fuzz_dictionary fuzz_field

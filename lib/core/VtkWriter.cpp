@@ -1,50 +1,17 @@
 #include "core/VtkWriter.h"
 
-#include <cerrno>
+#include "core/AtomicFile.h"
+#include "core/Base64.h"
+
 #include <charconv>
-#include <cstdio>
 #include <cstring>
-#include <fstream>
 #include <set>
-#include <unistd.h>
 
 namespace spindrift {
 
 namespace fs = std::filesystem;
 
 namespace {
-
-// Writes `content` to a hidden temporary in the same folder, then renames it over `file`,
-// so that ParaView never opens a half-written file.
-void writeFileAtomically(const fs::path& file, const std::string& content) {
-    std::error_code ec;
-    if (file.has_parent_path()) {
-        fs::create_directories(file.parent_path(), ec);
-        if (ec) {
-            throw Error(file.parent_path().string() + ": cannot create directory: " + ec.message());
-        }
-    }
-    std::string tmpName = ".";
-    tmpName += file.filename().string();
-    tmpName += ".tmp-";
-    tmpName += std::to_string(getpid());
-    const fs::path tmp = file.parent_path() / tmpName;
-    {
-        std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-        out.write(content.data(), static_cast<std::streamsize>(content.size()));
-        out.close();
-        if (!out) {
-            const std::string reason = std::strerror(errno);
-            fs::remove(tmp, ec);
-            throw Error(file.string() + ": cannot write: " + reason);
-        }
-    }
-    fs::rename(tmp, file, ec);
-    if (ec) {
-        fs::remove(tmp, ec);
-        throw Error(file.string() + ": cannot rename into place: " + ec.message());
-    }
-}
 
 std::string xmlEscape(std::string_view s) {
     std::string out;
@@ -134,13 +101,17 @@ const char* legacyType(const Field& f) {
     return f.isDouble() ? "double" : "float";
 }
 
+// One data block as VTK reads base64 data with a UInt64 header: the header's byte count and
+// the bytes each encoded on their own, so each starts on a 4-character group.
 template <class T>
-void appendRaw(std::string& out, const T* data, std::size_t count) {
-    out.append(reinterpret_cast<const char*>(data), count * sizeof(T));
+void appendEncodedBlock(std::string& out, const T* data, std::size_t count) {
+    const std::uint64_t bytes = count * sizeof(T);
+    appendBase64(out, &bytes, sizeof bytes);
+    appendBase64(out, data, bytes);
 }
 
-void appendFieldRaw(std::string& out, const Field& f) {
-    std::visit([&](const auto& v) { appendRaw(out, v.data(), v.size()); }, f.storage());
+void appendFieldBlock(std::string& out, const Field& f) {
+    std::visit([&](const auto& v) { appendEncodedBlock(out, v.data(), v.size()); }, f.storage());
 }
 
 template <class T>
@@ -173,22 +144,6 @@ void appendFieldBigEndian(std::string& out, const Field& f) {
 void writeVtp(const fs::path& file, const VtkPolyData& data) {
     const std::size_t n = pointCount(data);
     const bool mesh = !data.polygonOffsets.empty();
-
-    // Appended blocks in order; the XML refers to each by its offset.
-    std::string appended;
-    std::vector<std::size_t> offsets;
-    auto block = [&](auto&& fill) {
-        offsets.push_back(appended.size());
-        const std::size_t headerAt = appended.size();
-        appended.append(8, '\0');
-        fill();
-        const std::uint64_t bytes = appended.size() - headerAt - 8;
-        std::memcpy(appended.data() + headerAt, &bytes, 8);
-    };
-    for (const Field* f : data.pointData) {
-        block([&] { appendFieldRaw(appended, *f); });
-    }
-    block([&] { appendFieldRaw(appended, *data.points); });
     std::vector<std::int32_t> connectivity, cellOffsets;
     if (mesh) {
         connectivity = data.polygonConnectivity;
@@ -201,8 +156,6 @@ void writeVtp(const fs::path& file, const VtkPolyData& data) {
             cellOffsets[i] = static_cast<std::int32_t>(i + 1);
         }
     }
-    block([&] { appendRaw(appended, connectivity.data(), connectivity.size()); });
-    block([&] { appendRaw(appended, cellOffsets.data(), cellOffsets.size()); });
 
     std::string x;
     x += "<?xml version=\"1.0\"?>\n";
@@ -214,31 +167,33 @@ void writeVtp(const fs::path& file, const VtkPolyData& data) {
          (mesh ? std::string("0") : cells) +
          "\" NumberOfLines=\"0\" NumberOfStrips=\"0\" NumberOfPolys=\"" +
          (mesh ? cells : std::string("0")) + "\">\n";
-    std::size_t k = 0;
+    // One inline array: its attributes, then its block as the element's text.
+    auto array = [&](const char* type, std::string_view name, int components, auto&& fill) {
+        x += "        <DataArray type=\"";
+        x += type;
+        x += "\" Name=\"" + xmlEscape(name) + "\" NumberOfComponents=\"" +
+             std::to_string(components) + "\" format=\"binary\">\n          ";
+        fill();
+        x += "\n        </DataArray>\n";
+    };
     x += "      <PointData>\n";
     for (const Field* f : data.pointData) {
-        x += "        <DataArray type=\"" + std::string(xmlType(*f)) + "\" Name=\"" +
-             xmlEscape(f->name()) + "\" NumberOfComponents=\"" + std::to_string(f->components()) +
-             "\" format=\"appended\" offset=\"" + std::to_string(offsets[k++]) + "\"/>\n";
+        array(xmlType(*f), f->name(), f->components(), [&] { appendFieldBlock(x, *f); });
     }
     x += "      </PointData>\n";
     x += "      <Points>\n";
-    x += "        <DataArray type=\"" + std::string(xmlType(*data.points)) +
-         "\" Name=\"Points\" NumberOfComponents=\"3\" format=\"appended\" offset=\"" +
-         std::to_string(offsets[k++]) + "\"/>\n";
+    array(xmlType(*data.points), "Points", 3, [&] { appendFieldBlock(x, *data.points); });
     x += "      </Points>\n";
-    const char* cellTag = mesh ? "Polys" : "Verts";
-    x += "      <" + std::string(cellTag) + ">\n";
-    x += "        <DataArray type=\"Int32\" Name=\"connectivity\" format=\"appended\" offset=\"" +
-         std::to_string(offsets[k++]) + "\"/>\n";
-    x += "        <DataArray type=\"Int32\" Name=\"offsets\" format=\"appended\" offset=\"" +
-         std::to_string(offsets[k++]) + "\"/>\n";
-    x += "      </" + std::string(cellTag) + ">\n";
+    const std::string cellTag = mesh ? "Polys" : "Verts";
+    x += "      <" + cellTag + ">\n";
+    array("Int32", "connectivity", 1,
+          [&] { appendEncodedBlock(x, connectivity.data(), connectivity.size()); });
+    array("Int32", "offsets", 1,
+          [&] { appendEncodedBlock(x, cellOffsets.data(), cellOffsets.size()); });
+    x += "      </" + cellTag + ">\n";
     x += "    </Piece>\n";
     x += "  </PolyData>\n";
-    x += "  <AppendedData encoding=\"raw\">\n   _";
-    x += appended;
-    x += "\n  </AppendedData>\n</VTKFile>\n";
+    x += "</VTKFile>\n";
     writeFileAtomically(file, x);
 }
 

@@ -25,9 +25,13 @@ struct VtkPolyData {
 /// Writers for the VTK formats ParaView, VisIt and splashsurf read (VTK file formats,
 /// Kitware, "VTK User's Guide" 11th ed., ch. 19), written without VTK itself.
 ///
-/// - writeVtp: XML PolyData, binary appended raw data with UInt64 block headers, little
-///   endian; label fields are Int32, scalars and vectors Float32 or Float64 as stored,
-///   vectors with 3 components.
+/// - writeVtp: XML PolyData, each array inline in `format="binary"` (base64 of a UInt64
+///   byte count, then of the little-endian bytes); label fields are Int32, scalars and
+///   vectors Float32 or Float64 as stored, vectors with 3 components. Not appended data:
+///   ParaView 5.11's readers stop expat at `<AppendedData>` and fake the document's end,
+///   which expat 2.6's reparse deferral (Debian's libexpat1 2.5.0-1+deb12u2 and later)
+///   turns into "junk after document element" whatever the block's encoding. Inline
+///   base64 is well-formed XML that any parser reads to the end, for a third more bytes.
 /// - writeLegacyVtk: legacy `# vtk DataFile Version 3.0` BINARY (big-endian, as the format
 ///   requires), an UNSTRUCTURED_GRID of VTK_VERTEX cells (particles) or polygons (meshes),
 ///   which ParaView and splashsurf read alike.

@@ -1,6 +1,7 @@
 #include "core/VtkWriter.h"
 
 #include "common/TestDir.h"
+#include "core/Base64.h"
 
 #include <gtest/gtest.h>
 
@@ -12,20 +13,20 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// The appended block at `offset` (after the '_'): a UInt64 byte count, then the bytes.
-std::string appendedBlock(const std::string& file, std::size_t offset) {
-    const std::size_t start = file.find("<AppendedData encoding=\"raw\">");
-    const std::size_t underscore = file.find('_', start);
-    std::uint64_t bytes = 0;
-    std::memcpy(&bytes, file.data() + underscore + 1 + offset, 8);
-    return file.substr(underscore + 1 + offset + 8, bytes);
-}
-
-std::size_t offsetOf(const std::string& file, const std::string& name) {
+// The bytes of the inline array `name` (format="binary"): a base64 UInt64 byte count
+// (12 characters), then the base64 of that many bytes.
+std::string arrayBytes(const std::string& file, const std::string& name) {
     std::smatch m;
-    const std::regex r("Name=\"" + name + "\"[^>]*offset=\"([0-9]+)\"");
+    const std::regex r("<DataArray [^>]*Name=\"" + name +
+                       "\"[^>]*format=\"binary\">\\s*([A-Za-z0-9+/=]*)\\s*</DataArray>");
     EXPECT_TRUE(std::regex_search(file, m, r)) << name;
-    return std::stoul(m[1]);
+    const std::string text = m[1];
+    const std::string header = decodeBase64(std::string_view(text).substr(0, 12));
+    std::uint64_t bytes = 0;
+    std::memcpy(&bytes, header.data(), 8);
+    const std::size_t encoded = (bytes + 2) / 3 * 4;
+    EXPECT_EQ(text.size(), 12 + encoded) << name;
+    return decodeBase64(std::string_view(text).substr(12, encoded));
 }
 
 template <class T>
@@ -67,15 +68,13 @@ TEST(VtkWriter, VtpHoldsPointsArraysAndVertexCells) {
     EXPECT_NE(f.find("type=\"Float64\" Name=\"U\" NumberOfComponents=\"3\""), std::string::npos);
     EXPECT_NE(f.find("type=\"Float32\" Name=\"rho\" NumberOfComponents=\"1\""), std::string::npos);
     EXPECT_NE(f.find("type=\"Int32\" Name=\"id\""), std::string::npos);
-    EXPECT_EQ(asValues<float>(appendedBlock(f, offsetOf(f, "Points"))),
-              p.positions.values<float>());
-    EXPECT_EQ(asValues<double>(appendedBlock(f, offsetOf(f, "U"))), p.u.values<double>());
-    EXPECT_EQ(asValues<float>(appendedBlock(f, offsetOf(f, "rho"))), p.rho.values<float>());
-    EXPECT_EQ(asValues<std::int32_t>(appendedBlock(f, offsetOf(f, "id"))),
-              (std::vector<std::int32_t>{7, 8, 9}));
-    EXPECT_EQ(asValues<std::int32_t>(appendedBlock(f, offsetOf(f, "connectivity"))),
+    EXPECT_EQ(asValues<float>(arrayBytes(f, "Points")), p.positions.values<float>());
+    EXPECT_EQ(asValues<double>(arrayBytes(f, "U")), p.u.values<double>());
+    EXPECT_EQ(asValues<float>(arrayBytes(f, "rho")), p.rho.values<float>());
+    EXPECT_EQ(asValues<std::int32_t>(arrayBytes(f, "id")), (std::vector<std::int32_t>{7, 8, 9}));
+    EXPECT_EQ(asValues<std::int32_t>(arrayBytes(f, "connectivity")),
               (std::vector<std::int32_t>{0, 1, 2}));
-    EXPECT_EQ(asValues<std::int32_t>(appendedBlock(f, offsetOf(f, "offsets"))),
+    EXPECT_EQ(asValues<std::int32_t>(arrayBytes(f, "offsets")),
               (std::vector<std::int32_t>{1, 2, 3}));
     // No temporary is left next to it.
     EXPECT_EQ(std::distance(fs::directory_iterator(dir / "set"), fs::directory_iterator()), 1);
