@@ -1,12 +1,12 @@
 #include "core/Dictionary.h"
 
+#include "core/AtomicFile.h"
 #include "core/DictionaryEntry.h"
 #include "core/DictionaryParser.h"
 #include "core/EditDistance.h"
 #include "core/Tokenizer.h"
 
 #include <algorithm>
-#include <atomic>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
@@ -14,7 +14,6 @@
 #include <fstream>
 #include <limits>
 #include <sstream>
-#include <unistd.h>
 
 namespace spindrift {
 
@@ -1090,13 +1089,9 @@ void Dictionary::write(const fs::path& file, std::string_view className) const {
         "FoamFile\n{\n";
     header.writeBody(text, 1);
     text += "}\n\n" + str();
-    // Unique per process and call, so that concurrent writers never share a temporary.
-    static std::atomic<unsigned> serial{0};
-    const fs::path tmp =
-        file.parent_path() / ("." + file.filename().string() + ".tmp." + std::to_string(getpid()) +
-                              "." + std::to_string(serial++));
+    AtomicFile atomic(file);
     {
-        std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+        std::ofstream out(atomic.path(), std::ios::binary | std::ios::trunc);
         if (!out) {
             throw Error::at(
                 SourceLocation{file.string(), 0}, "",
@@ -1105,19 +1100,11 @@ void Dictionary::write(const fs::path& file, std::string_view className) const {
         out.write(text.data(), static_cast<std::streamsize>(text.size()));
         out.flush();
         if (!out) {
-            std::error_code ignored;
-            fs::remove(tmp, ignored);
             throw Error::at(SourceLocation{file.string(), 0}, "",
                             "writing failed (disk full?): the old file is unchanged");
         }
     }
-    std::error_code ec;
-    fs::rename(tmp, file, ec);
-    if (ec) {
-        fs::remove(tmp, ec);
-        throw Error::at(SourceLocation{file.string(), 0}, "",
-                        "expected to replace the file, found: " + ec.message());
-    }
+    atomic.commit();
 }
 
 FoamHeader parseFoamHeader(std::string_view text, const std::string& fileName) {

@@ -1,5 +1,6 @@
 #include "geometry/SignedDistanceGrid.h"
 
+#include "core/AtomicFile.h"
 #include "core/Error.h"
 #include "core/Parallel.h"
 #include "geometry/OpenVdbGrid.h"
@@ -13,7 +14,6 @@
 
 #include <cmath>
 #include <mutex>
-#include <unistd.h>
 
 namespace spindrift::geometry {
 
@@ -270,22 +270,15 @@ void SignedDistanceGrid::write(const std::filesystem::path& file,
     copy->setName(gridName);
     copy->setGridClass(openvdb::GRID_LEVEL_SET);
     copy->insertMeta("creator", openvdb::StringMetadata("Spindrift"));
-    std::filesystem::path tmp = file;
-    tmp += ".tmp" + std::to_string(::getpid());
+    AtomicFile atomic(file);
     try {
-        openvdb::io::File out(tmp.string());
+        openvdb::io::File out(atomic.path().string());
         out.write({copy});
         out.close();
     } catch (const openvdb::Exception& e) {
-        std::error_code ignored;
-        std::filesystem::remove(tmp, ignored);
         throw Error::at({file.string(), 0}, "", std::string("cannot write grid: ") + e.what());
     }
-    std::error_code ec;
-    std::filesystem::rename(tmp, file, ec);
-    if (ec) {
-        throw Error::at({file.string(), 0}, "", "cannot rename temporary file into place");
-    }
+    atomic.commit();
 }
 
 openvdb::FloatGrid::ConstPtr openvdbGrid(const SignedDistanceGrid& grid) {

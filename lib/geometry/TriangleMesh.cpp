@@ -1,5 +1,6 @@
 #include "geometry/TriangleMesh.h"
 
+#include "core/AtomicFile.h"
 #include "core/Error.h"
 
 #include <assimp/Importer.hpp>
@@ -14,7 +15,6 @@
 #include <fstream>
 #include <functional>
 #include <sstream>
-#include <unistd.h>
 #include <unordered_map>
 
 namespace spindrift::geometry {
@@ -356,27 +356,19 @@ void weldByPosition(TriangleMesh& mesh) {
 /// Writes through `write(stream)` into a temporary sibling and renames it over `file`.
 void atomicWrite(const std::filesystem::path& file,
                  const std::function<void(std::ofstream&)>& write) {
-    std::filesystem::path tmp = file;
-    tmp += ".tmp" + std::to_string(::getpid());
+    AtomicFile atomic(file);
     {
-        std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+        std::ofstream out(atomic.path(), std::ios::binary | std::ios::trunc);
         if (!out) {
             throw Error::at({file.string(), 0}, "", "cannot open for writing");
         }
         write(out);
         out.flush();
         if (!out) {
-            std::error_code ignored;
-            std::filesystem::remove(tmp, ignored);
             throw Error::at({file.string(), 0}, "", "write failed (disk full?)");
         }
     }
-    std::error_code ec;
-    std::filesystem::rename(tmp, file, ec);
-    if (ec) {
-        std::filesystem::remove(tmp, ec);
-        throw Error::at({file.string(), 0}, "", "cannot rename temporary file into place");
-    }
+    atomic.commit();
 }
 
 template <class T>

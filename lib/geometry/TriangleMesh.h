@@ -42,8 +42,8 @@ public:
     static TriangleMesh load(const std::filesystem::path& file);
 
     /// Writes by extension: `.ply` binary little-endian PLY (normals, attributes), `.obj`
-    /// (normals; attributes are dropped), `.stl` binary STL. Written to `<file>.tmp<pid>` and
-    /// renamed, so readers never see half a file. Throws spindrift::Error for another
+    /// (normals; attributes are dropped), `.stl` binary STL. Written through an AtomicFile
+    /// so readers never see half a file. Throws spindrift::Error for another
     /// extension or an I/O failure.
     void save(const std::filesystem::path& file) const;
 

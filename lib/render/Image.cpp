@@ -1,5 +1,6 @@
 #include "render/Image.h"
 
+#include "core/AtomicFile.h"
 #include "core/Error.h"
 #include "core/Parallel.h"
 
@@ -14,7 +15,6 @@
 #include <memory>
 #include <png.h>
 #include <string>
-#include <unistd.h>
 
 namespace spindrift::render {
 
@@ -134,12 +134,8 @@ void Image::writePng(const fs::path& file, const ToneMap& toneMap, bool withAlph
         job->rows[y] = data.data() + std::size_t(y) * width_ * channels;
     }
 
-    std::error_code ec;
-    if (file.has_parent_path()) {
-        fs::create_directories(file.parent_path(), ec);
-    }
-    const fs::path tmp = file.string() + ".tmp" + std::to_string(::getpid());
-    FilePtr out(std::fopen(tmp.c_str(), "wb"));
+    AtomicFile atomic(file, AtomicFile::Folder::create);
+    FilePtr out(std::fopen(atomic.path().c_str(), "wb"));
     if (!out) {
         throw Error(file.string() + ": cannot write PNG: " + std::strerror(errno));
     }
@@ -148,15 +144,10 @@ void Image::writePng(const fs::path& file, const ToneMap& toneMap, bool withAlph
     const bool flushed = std::fflush(out.get()) == 0;
     out.reset();
     if (!ok || !flushed) {
-        fs::remove(tmp, ec);
         throw Error(file.string() +
                     ": cannot write PNG: " + (job->message.empty() ? "I/O error" : job->message));
     }
-    fs::rename(tmp, file, ec);
-    if (ec) {
-        fs::remove(tmp, ec);
-        throw Error(file.string() + ": cannot rename the written PNG into place: " + ec.message());
-    }
+    atomic.commit();
 }
 
 namespace {
@@ -252,26 +243,17 @@ void Image::writeExr(const fs::path& file, float exposure) const {
         data[i] =
             Imf::Rgba(half(v.x()), half(v.y()), half(v.z()), half(hasAlpha() ? alpha_[i] : 1.0f));
     }
-    std::error_code ec;
-    if (file.has_parent_path()) {
-        fs::create_directories(file.parent_path(), ec);
-    }
-    const fs::path tmp = file.string() + ".tmp" + std::to_string(::getpid());
+    AtomicFile atomic(file, AtomicFile::Folder::create);
     try {
-        Imf::RgbaOutputFile out(tmp.c_str(), width_, height_, Imf::WRITE_RGBA, 1.0f,
+        Imf::RgbaOutputFile out(atomic.path().c_str(), width_, height_, Imf::WRITE_RGBA, 1.0f,
                                 Imath::V2f(0.0f, 0.0f), 1.0f, Imf::INCREASING_Y,
                                 Imf::ZIP_COMPRESSION);
         out.setFrameBuffer(data.data(), 1, std::size_t(width_));
         out.writePixels(height_);
     } catch (const std::exception& e) {
-        fs::remove(tmp, ec);
         throw Error(file.string() + ": cannot write EXR: " + e.what());
     }
-    fs::rename(tmp, file, ec);
-    if (ec) {
-        fs::remove(tmp, ec);
-        throw Error(file.string() + ": cannot rename the written EXR into place: " + ec.message());
-    }
+    atomic.commit();
 }
 
 Image Image::readExr(const fs::path& file) {

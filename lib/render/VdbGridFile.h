@@ -3,6 +3,7 @@
 // Internal to lib/render: included only by DensityVolume.cpp and LevelSetSurface.cpp, the two
 // translation units that pay OpenVDB's compile time.
 
+#include "core/AtomicFile.h"
 #include "core/Error.h"
 #include "geometry/BoundingBox.h"
 
@@ -12,7 +13,6 @@
 #include <filesystem>
 #include <mutex>
 #include <string>
-#include <unistd.h>
 #include <vector>
 
 namespace spindrift::render::vdb {
@@ -109,25 +109,16 @@ inline void writeGrid(const openvdb::GridBase::Ptr& grid,
                       const std::filesystem::path& file,
                       const std::string& name) {
     initialize();
-    std::error_code ec;
-    if (file.has_parent_path()) {
-        std::filesystem::create_directories(file.parent_path(), ec);
-    }
-    const std::filesystem::path tmp = file.string() + ".tmp" + std::to_string(::getpid());
+    AtomicFile atomic(file, AtomicFile::Folder::create);
     grid->setName(name);
     try {
-        openvdb::io::File f(tmp.string());
+        openvdb::io::File f(atomic.path().string());
         f.write({grid});
         f.close();
     } catch (const openvdb::Exception& e) {
-        std::filesystem::remove(tmp, ec);
         throw Error(file.string() + ": cannot write OpenVDB file: " + e.what());
     }
-    std::filesystem::rename(tmp, file, ec);
-    if (ec) {
-        std::filesystem::remove(tmp, ec);
-        throw Error(file.string() + ": cannot rename the written file into place: " + ec.message());
-    }
+    atomic.commit();
 }
 
 /// The world box covered by the active voxels of `grid`, each voxel a cube around its

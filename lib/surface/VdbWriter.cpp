@@ -1,5 +1,6 @@
 #include "surface/VdbWriter.h"
 
+#include "core/AtomicFile.h"
 #include "core/Error.h"
 
 #include <openvdb/io/File.h>
@@ -9,7 +10,6 @@
 #include <algorithm>
 #include <cmath>
 #include <system_error>
-#include <unistd.h>
 
 namespace spindrift::surface {
 
@@ -137,24 +137,16 @@ void VdbWriter::write(const std::filesystem::path& file,
     addMetadata(fileMeta, metadata);
     fileMeta.insertMeta("creator", openvdb::StringMetadata("Spindrift sphSurface"));
 
-    const std::filesystem::path tmp =
-        file.string() + ".tmp" + std::to_string(static_cast<long>(::getpid()));
+    AtomicFile atomic(file);
     try {
         openvdb::GridPtrVec grids{surface, density};
-        openvdb::io::File out(tmp.string());
+        openvdb::io::File out(atomic.path().string());
         out.write(grids, fileMeta);
         out.close();
     } catch (const std::exception& e) {
-        std::error_code ignored;
-        std::filesystem::remove(tmp, ignored);
         throw Error(file.string() + ": cannot write: " + e.what());
     }
-    std::error_code ec;
-    std::filesystem::rename(tmp, file, ec);
-    if (ec) {
-        std::filesystem::remove(tmp, ec);
-        throw Error(file.string() + ": cannot write: " + ec.message());
-    }
+    atomic.commit();
 }
 
 }  // namespace spindrift::surface

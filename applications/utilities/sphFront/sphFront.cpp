@@ -1,6 +1,7 @@
 // sphFront: the surge front of a dam break at each selected time (the leading edge of the
 // fluid along a direction, spray left out), written to postProcessing/sphFront/front.dat.
 #include "core/Args.h"
+#include "core/AtomicFile.h"
 #include "core/Case.h"
 #include "core/Error.h"
 #include "core/FieldIO.h"
@@ -91,7 +92,8 @@ int main(int argc, char* argv[]) {
         const fs::path dir = run.path("postProcessing/sphFront");
         fs::create_directories(dir);
         const fs::path file = dir / "front.dat";
-        const fs::path staging = dir / ".front.dat.tmp";
+        AtomicFile atomic(file);
+        const fs::path& staging = atomic.path();
         {
             std::ofstream out(staging, std::ios::trunc);
             if (!out) {
@@ -128,7 +130,7 @@ int main(int argc, char* argv[]) {
                 throw Error(staging.string() + ": write failed");
             }
         }
-        fs::rename(staging, file);
+        atomic.commit();
         log.info("Written ", file.string());
         log.end();
     });
