@@ -4,6 +4,7 @@
 #include "core/Case.h"
 #include "core/Log.h"
 #include "core/Progress.h"
+#include "core/Stopwatch.h"
 #include "surface/MeshCheck.h"
 #include "surface/SurfaceReconstruction.h"
 #include "surface/VdbWriter.h"
@@ -146,8 +147,7 @@ int main(int argc, char* argv[]) {
                     VdbWriter::write(dir / "surface.vdb", rec.band(), meta);
                 }
                 w.commit();
-                writeSeconds =
-                    std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+                writeSeconds = secondsSince(start);
             }
             const auto& tm = rec.timings();
             const std::int64_t voxels = rec.hasBand() ? rec.band().stats().activeVoxels : 0;

@@ -1,9 +1,11 @@
 #include "render/CaseRenderer.h"
 
+#include "core/AtomicFile.h"
 #include "core/Case.h"
 #include "core/Error.h"
 #include "core/FieldIO.h"
 #include "core/Parallel.h"
+#include "core/Stopwatch.h"
 #include "geometry/PlyReader.h"
 #include "render/ColorLegend.h"
 #include "render/ColorMap.h"
@@ -28,10 +30,6 @@ namespace fs = std::filesystem;
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-double since(Clock::time_point t0) {
-    return std::chrono::duration<double>(Clock::now() - t0).count();
-}
 
 /// `*` matches any run of characters, everything else itself (shell-style file patterns).
 bool matches(std::string_view pattern, std::string_view name) {
@@ -349,7 +347,7 @@ std::vector<ViewResult> CaseRenderer::render(const Instant& t,
                         " values (as positions), found " + std::to_string(foamType.size()));
         }
     }
-    shared.load = since(t0);
+    shared.load = secondsSince(t0);
 
     const Environment env(settings_.sky, settings_.sun, settings_.background);
     // The volume's per-frame cache is built while the scene below is (Embree's BVH build is
@@ -397,7 +395,7 @@ std::vector<ViewResult> CaseRenderer::render(const Instant& t,
                                                 : settings_.whitewater.bubble;
         }
     }
-    shared.particles = since(t0);
+    shared.particles = secondsSince(t0);
 
     std::map<unsigned, std::unique_ptr<Scene>> scenes;
     std::vector<ViewResult> results;
@@ -433,7 +431,7 @@ std::vector<ViewResult> CaseRenderer::render(const Instant& t,
                     scene->addMesh(s, m);
                 }
             }
-            const double meshes = since(t0);
+            const double meshes = secondsSince(t0);
             t0 = Clock::now();
             if (view->draws(Layer::particles)) {
                 scene->addPoints(settings_.particles.shape, fluid, fluidRadius, {}, fluidColours,
@@ -443,10 +441,10 @@ std::vector<ViewResult> CaseRenderer::render(const Instant& t,
                 scene->addPoints(Scene::Kind::spheres, foam, foamRadius, {}, foamColours,
                                  scene->addMaterial(Material::diffuse(Vec3f::Ones())));
             }
-            r.times.particles += since(t0);
+            r.times.particles += secondsSince(t0);
             t0 = Clock::now();
             scene->commit();
-            r.times.bvh = meshes + since(t0);
+            r.times.bvh = meshes + secondsSince(t0);
         } else {
             levelSetMaterial = 0;  // the level set's material is always the scene's first
         }
@@ -493,7 +491,7 @@ std::vector<ViewResult> CaseRenderer::render(const Instant& t,
             preview.splat(previewPositions);
             preview.smooth();
             preview.shade(out.image, out.depth, env);
-            r.times.particles += since(t0);
+            r.times.particles += secondsSince(t0);
         }
 
         t0 = Clock::now();
@@ -510,7 +508,7 @@ std::vector<ViewResult> CaseRenderer::render(const Instant& t,
         } else {
             out.image.writePng(r.file, settings_.toneMap, settings_.alpha);
         }
-        r.times.write = since(t0);
+        r.times.write = secondsSince(t0);
         if (!sharedCharged) {
             // Reading inputs and particle colours serve every view: charged to the first.
             r.times.load += shared.load;
@@ -549,9 +547,9 @@ void CaseRenderer::writeSequence(const std::string& view) const {
     }
     std::sort(frames.begin(), frames.end());
     const fs::path file = dir / (view + ".ffconcat");
-    const fs::path tmp = dir / ("." + view + ".ffconcat.tmp");
+    AtomicFile atomic(file);
     {
-        std::ofstream out(tmp);
+        std::ofstream out(atomic.path());
         out << "ffconcat version 1.0\n";
         for (std::size_t i = 0; i < frames.size(); ++i) {
             out << "file '" << frames[i].second << "'\n";
@@ -563,11 +561,7 @@ void CaseRenderer::writeSequence(const std::string& view) const {
             throw Error(file.string() + ": cannot write the frame list");
         }
     }
-    std::error_code ec;
-    fs::rename(tmp, file, ec);
-    if (ec) {
-        throw Error(file.string() + ": cannot rename the frame list into place: " + ec.message());
-    }
+    atomic.commit();
 }
 
 }  // namespace spindrift::render

@@ -2,6 +2,7 @@
 
 #include "core/Error.h"
 #include "core/Parallel.h"
+#include "core/Stopwatch.h"
 #include "render/Environment.h"
 #include "render/VdbGridFile.h"
 
@@ -230,7 +231,7 @@ void DensityVolume::prepare(const VolumeSettings& settings, const Environment& e
                   (4.0f * std::numbers::pi_v<float>);
     m.skySource = settings.scattering.cwiseProduct(environment.skyMean());
     m.buildCache(settings.shadows && m.sunSource.maxCoeff() > 0.0f, environment.sunDirection());
-    m.prepareSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    m.prepareSeconds = secondsSince(t0);
 }
 
 void DensityVolume::Impl::buildCache(bool shadows, const Vec3f& sunDirection) {

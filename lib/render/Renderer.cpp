@@ -1,6 +1,7 @@
 #include "render/Renderer.h"
 
 #include "core/Parallel.h"
+#include "core/Stopwatch.h"
 #include "render/DensityVolume.h"
 #include "render/LevelSetSurface.h"
 #include "render/OctahedralNormal.h"
@@ -27,10 +28,6 @@ constexpr int packetSide = 4;
 constexpr int packetSize = packetSide * packetSide;
 
 using Clock = std::chrono::steady_clock;
-
-double secondsSince(Clock::time_point t0) {
-    return std::chrono::duration<double>(Clock::now() - t0).count();
-}
 
 /// PCG32 (O'Neill 2014): small, fast, statistically good; one per pixel sample.
 class Rng {

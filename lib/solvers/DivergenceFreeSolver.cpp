@@ -2,6 +2,7 @@
 
 #include "core/Error.h"
 #include "core/Parallel.h"
+#include "core/Stopwatch.h"
 #include "solvers/FluidSystem.h"
 
 #include <chrono>
@@ -11,10 +12,6 @@
 namespace spindrift::solvers {
 
 namespace {
-
-double secondsSince(std::chrono::steady_clock::time_point t) {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
-}
 
 // The walls push with the fluid particle's own stiffness mirrored onto them, in the
 // symmetric form of the fluid pairs: dv_i gets -dt sum_b psi_b 2 q_i grad W_ib

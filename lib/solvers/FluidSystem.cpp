@@ -2,6 +2,7 @@
 
 #include "core/Error.h"
 #include "core/Parallel.h"
+#include "core/Stopwatch.h"
 
 #include <algorithm>
 #include <chrono>
@@ -15,10 +16,6 @@ namespace {
 // 2 (d + 2) of eq. (8) in three dimensions: the factor that makes the SPH sum equal the
 // Laplacian of a velocity field (Monaghan 2005), so that nu is the physical viscosity.
 constexpr Real kViscosityFactor = 10;
-
-double seconds(std::chrono::steady_clock::time_point since) {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
-}
 
 // The per-thread partial results of a reduction, one cache line apart.
 template <class T>
@@ -207,13 +204,13 @@ void FluidSystem::computeBoundaryDepths() {
 double FluidSystem::updateNeighbours() {
     const auto start = std::chrono::steady_clock::now();
     search_.update(fluid_, step_);
-    return seconds(start);
+    return secondsSince(start);
 }
 
 double FluidSystem::refreshNeighbours() {
     const auto start = std::chrono::steady_clock::now();
     search_.update(fluid_.positions());
-    return seconds(start);
+    return secondsSince(start);
 }
 
 void FluidSystem::placeBoundaries(double t) {

@@ -2,6 +2,7 @@
 
 #include "core/Error.h"
 #include "core/Parallel.h"
+#include "core/Stopwatch.h"
 #include "solvers/FluidSystem.h"
 
 #include <chrono>
@@ -11,10 +12,6 @@
 namespace spindrift::solvers {
 
 namespace {
-
-double secondsSince(std::chrono::steady_clock::time_point t) {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
-}
 
 // The walls push with the fluid particle's own pressure mirrored onto them, p_b = p_i, in
 // the symmetric form of the fluid pairs: -m psi_b 2 p_i / rho_i^2 grad W_ib (FluidSystem's

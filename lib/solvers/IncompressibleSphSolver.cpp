@@ -10,6 +10,7 @@
 
 #include "core/Error.h"
 #include "core/Parallel.h"
+#include "core/Stopwatch.h"
 #include "solvers/FluidSystem.h"
 
 #include <Eigen/CholmodSupport>
@@ -32,10 +33,6 @@ using Vector = Eigen::VectorXd;
 constexpr char kFree = 0;     // an unknown
 constexpr char kClamped = 1;  // held at p = 0 because its pressure came out negative
 constexpr char kHeld = 2;     // held at p = 0: isolated, free surface (brookshaw), pinned
-
-double secondsSince(std::chrono::steady_clock::time_point t) {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
-}
 
 template <class E>
 E readChoice(const Dictionary& d,

@@ -2,6 +2,7 @@
 
 #include "core/Error.h"
 #include "core/Parallel.h"
+#include "core/Stopwatch.h"
 #include "solvers/FluidSystem.h"
 #include "solvers/PredictiveCorrectiveSolver.h"
 
@@ -14,10 +15,6 @@
 namespace spindrift::solvers {
 
 namespace {
-
-double secondsSince(std::chrono::steady_clock::time_point t) {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
-}
 
 // The positions at the start of the step, kept as a fluid attribute so that the search's
 // reordering of the set on the predicted positions carries them along.

@@ -2,6 +2,7 @@
 
 #include "core/Error.h"
 #include "core/Parallel.h"
+#include "core/Stopwatch.h"
 
 #include <algorithm>
 #include <chrono>
@@ -14,10 +15,6 @@
 namespace spindrift::solvers {
 
 namespace {
-
-double secondsSince(std::chrono::steady_clock::time_point t) {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
-}
 
 // Particles per block of the deterministic error sum: large enough that the sequential
 // sum over the blocks costs nothing, small enough to spread over the threads.

@@ -5,6 +5,7 @@
 #include "core/FieldIO.h"
 #include "core/Parallel.h"
 #include "core/Progress.h"
+#include "core/Stopwatch.h"
 #include "core/TimeFolders.h"
 #include "core/TimeName.h"
 #include "sph/ParticleSetIO.h"
@@ -24,10 +25,6 @@ volatile std::sig_atomic_t stopFlag = 0;
 
 extern "C" void onStopSignal(int) {
     stopFlag = 1;
-}
-
-double secondsSince(std::chrono::steady_clock::time_point t) {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
 }
 
 std::string format(const char* fmt, double v) {

@@ -1,6 +1,7 @@
 #include "solvers/StateEquationSolver.h"
 
 #include "core/Parallel.h"
+#include "core/Stopwatch.h"
 #include "solvers/FluidSystem.h"
 
 #include <chrono>
@@ -9,13 +10,7 @@
 
 namespace spindrift::solvers {
 
-namespace {
-
-double secondsSince(std::chrono::steady_clock::time_point t) {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
-}
-
-}  // namespace
+namespace {}  // namespace
 
 std::unique_ptr<EquationOfState> StateEquationSolver::readEquationOfState(const Dictionary& d,
                                                                           double rho0) {

@@ -3,6 +3,7 @@
 #include "core/Dictionary.h"
 #include "core/Error.h"
 #include "core/Log.h"
+#include "core/Stopwatch.h"
 #include "surface/MarchingCubes.h"
 
 #include <chrono>
@@ -27,10 +28,7 @@ public:
             timer_.emplace(log->timer(name));
         }
     }
-    ~Stage() {
-        seconds_ +=
-            std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-    }
+    ~Stage() { seconds_ += secondsSince(start_); }
     Stage(const Stage&) = delete;
     Stage& operator=(const Stage&) = delete;
 
@@ -165,8 +163,7 @@ void SurfaceReconstruction::run(const Real* x,
     }
     particles_ = n;
     if (n == 0) {
-        timings_.total =
-            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        timings_.total = secondsSince(start);
         return;
     }
 
@@ -235,8 +232,7 @@ void SurfaceReconstruction::run(const Real* x,
         AttributeInterpolation::apply(mesh_, *grid_, *attrs, settings_.field.kernelRadius(),
                                       field_->reach() + 2.0 * settings_.field.cellSize());
     }
-    timings_.total =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    timings_.total = secondsSince(start);
 }
 
 }  // namespace spindrift::surface

@@ -5,6 +5,7 @@
 #include "core/FieldIO.h"
 #include "core/Log.h"
 #include "core/Parallel.h"
+#include "core/Stopwatch.h"
 #include "whitewater/DiffuseAdvection.h"
 #include "whitewater/DiffuseGenerator.h"
 #include "whitewater/DiffuseRemoval.h"
@@ -256,7 +257,7 @@ WhitewaterStats WhitewaterSimulation::run() {
                 const std::clock_t cpu0 = std::clock();
                 advection.advance(*to, dt, diffuse);
                 stats.advectCpuSeconds += double(std::clock() - cpu0) / CLOCKS_PER_SEC;
-                stats.advectSeconds += std::chrono::duration<double>(Clock::now() - c0).count();
+                stats.advectSeconds += secondsSince(c0);
                 stats.advected += static_cast<std::int64_t>(diffuse.size());
             }
             {
