@@ -867,6 +867,18 @@ void Dictionary::failValue(std::string_view key, std::string_view expected) cons
                         describeValue(findPath(key, false)->tokens));
 }
 
+std::size_t Dictionary::choiceIndex(std::string_view key,
+                                    const std::vector<std::string_view>& words) const {
+    const std::string word = get<std::string>(key);
+    for (std::size_t i = 0; i < words.size(); ++i) {
+        if (words[i] == word) {
+            return i;
+        }
+    }
+    throw Error::at(location(key), scopedKey(key),
+                    unknownNameMessage(word, std::vector<std::string>(words.begin(), words.end())));
+}
+
 void Dictionary::setScope(std::string scope) {
     scope_ = std::move(scope);
     for (auto& e : entries_) {

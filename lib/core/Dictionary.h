@@ -7,9 +7,11 @@
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
+#include <initializer_list>
 #include <memory>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 namespace spindrift {
@@ -207,6 +209,39 @@ public:
         return getCheck<T>(key, ok, expected);
     }
 
+    /// A keyword from a fixed set, as the value it stands for: `choices` pairs each
+    /// accepted word with its value. Any other word fails with the registry's message,
+    /// `file:line: key: unknown 'bianry'; valid: ascii, binary (did you mean 'binary'?)`.
+    /// Example: `d.getChoice<Format>("writeFormat", {{"ascii", ascii}, {"binary", binary}})`.
+    template <class E>
+    E getChoice(std::string_view key,
+                std::initializer_list<std::pair<const char*, E>> choices) const {
+        std::vector<std::string_view> words;
+        words.reserve(choices.size());
+        for (const auto& c : choices) {
+            words.emplace_back(c.first);
+        }
+        return (choices.begin() + choiceIndex(key, words))->second;
+    }
+
+    /// getChoice when the key exists, else `fallback` (recorded in defaultsUsed() by its
+    /// word).
+    template <class E>
+    E getChoiceOrDefault(std::string_view key,
+                         E fallback,
+                         std::initializer_list<std::pair<const char*, E>> choices) const {
+        if (found(key)) {
+            return getChoice<E>(key, choices);
+        }
+        for (const auto& c : choices) {
+            if (c.second == fallback) {
+                noteDefault(key, c.first);
+                break;
+            }
+        }
+        return fallback;
+    }
+
     /// The sub-dictionary `key` (a path); throws when missing or not a dictionary.
     /// Marks it used.
     const Dictionary& subDict(std::string_view key) const;
@@ -287,6 +322,8 @@ private:
     Entry& appendEntry(std::string key);
     void noteDefault(std::string_view key, std::string value) const;
     [[noreturn]] void failValue(std::string_view key, std::string_view expected) const;
+    /// The index of `key`'s word in `words`; throws the unknown-name Error when absent.
+    std::size_t choiceIndex(std::string_view key, const std::vector<std::string_view>& words) const;
     void setScope(std::string scope);
     void writeBody(std::string& out, int indent) const;
     void collectUnused(std::vector<std::string>& out) const;

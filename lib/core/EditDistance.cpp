@@ -93,4 +93,18 @@ std::string didYouMean(std::string_view word, const std::vector<std::string>& ca
     return m.empty() ? std::string{} : " (did you mean '" + m + "'?)";
 }
 
+std::string unknownNameMessage(std::string_view word, std::vector<std::string> valid) {
+    std::sort(valid.begin(), valid.end());
+    std::string list;
+    for (const std::string& n : valid) {
+        list += (list.empty() ? "" : ", ") + n;
+    }
+    std::string shown;
+    for (char c : word) {
+        shown += c == '\n' ? ' ' : c;
+    }
+    return "unknown '" + shown + "'; valid: " + (list.empty() ? "(none)" : list) +
+           didYouMean(word, valid);
+}
+
 }  // namespace spindrift

@@ -21,4 +21,9 @@ std::string closestMatch(std::string_view word, const std::vector<std::string>& 
 /// " (did you mean 'x'?)" for closestMatch, or "".
 std::string didYouMean(std::string_view word, const std::vector<std::string>& candidates);
 
+/// The one message for a name that is not among `valid` (a registry's models, a keyword's
+/// choices): "unknown 'x'; valid: a, b, c (did you mean 'b'?)", the names sorted, `word`
+/// on one line whatever it holds.
+std::string unknownNameMessage(std::string_view word, std::vector<std::string> valid);
+
 }  // namespace spindrift

@@ -33,15 +33,15 @@ Vec3d readVector(ValueReader& in) {
 
 Motion Motion::fromDict(const Dictionary& d) {
     Motion m;
-    const std::string type = d.get<std::string>("type");
-    if (type == "none" || type == "static") {
-        m.type_ = Type::none;
-    } else if (type == "constantVelocity") {
-        m.type_ = Type::constantVelocity;
+    m.type_ = d.getChoice<Type>("type", {{"none", Type::none},
+                                         {"static", Type::none},
+                                         {"constantVelocity", Type::constantVelocity},
+                                         {"rotation", Type::rotation},
+                                         {"table", Type::table}});
+    if (m.type_ == Type::constantVelocity) {
         m.velocity_ = d.get<Vec3d>("velocity");
         m.origin_ = d.getOrDefault<Vec3d>("origin", Vec3d::Zero());
-    } else if (type == "rotation") {
-        m.type_ = Type::rotation;
+    } else if (m.type_ == Type::rotation) {
         m.origin_ = d.get<Vec3d>("origin");
         m.axis_ = d.getCheck<Vec3d>(
                        "axis", [](const Vec3d& a) { return a.norm() > 0; }, "a non-zero axis")
@@ -52,8 +52,7 @@ Motion Motion::fromDict(const Dictionary& d) {
         }
         m.omega_ = d.found("omega") ? d.get<double>("omega")
                                     : d.get<double>("rpm") * 2 * std::numbers::pi / 60;
-    } else if (type == "table") {
-        m.type_ = Type::table;
+    } else if (m.type_ == Type::table) {
         ValueReader in(d.tokens("values"), d.location("values"), d.scopedKey("values"));
         in.expected = "a list of (t (x y z) (roll pitch yaw))";
         const auto start = in.beginList();
@@ -79,9 +78,6 @@ Motion Motion::fromDict(const Dictionary& d) {
         if (m.table_.empty()) {
             in.error("expected at least one row, found none");
         }
-    } else {
-        throw Error::at(d.location("type"), d.scopedKey("type"),
-                        "unknown '" + type + "'; valid: constantVelocity, none, rotation, table");
     }
     return m;
 }

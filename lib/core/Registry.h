@@ -76,18 +76,7 @@ private:
                                Args... args) const {
         const auto it = creators_.find(name);
         if (it == creators_.end()) {
-            const std::vector<std::string> valid = names();
-            std::string list;
-            for (const std::string& n : valid) {
-                list += (list.empty() ? "" : ", ") + n;
-            }
-            std::string shown;  // one line, whatever the name holds
-            for (char c : name) {
-                shown += c == '\n' ? ' ' : c;
-            }
-            throw Error::at(where, key,
-                            "unknown '" + shown + "'; valid: " + (list.empty() ? "(none)" : list) +
-                                didYouMean(name, valid));
+            throw Error::at(where, key, unknownNameMessage(name, names()));
         }
         return it->second(dict, std::forward<Args>(args)...);
     }

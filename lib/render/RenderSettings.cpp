@@ -1,6 +1,7 @@
 #include "render/RenderSettings.h"
 
 #include "core/Dictionary.h"
+#include "core/EditDistance.h"
 #include "core/Error.h"
 #include "render/ColorMap.h"
 
@@ -16,14 +17,6 @@ namespace {
 const auto positive = [](auto v) { return v > 0; };
 const auto nonNegative = [](auto v) { return v >= 0; };
 
-std::string joined(const std::vector<std::string>& names) {
-    std::string s;
-    for (const auto& n : names) {
-        s += (s.empty() ? "" : ", ") + n;
-    }
-    return s;
-}
-
 [[noreturn]] void failKey(const Dictionary& d, std::string_view key, const std::string& message) {
     throw Error::at(d.location(key), d.scopedKey(key), message);
 }
@@ -34,10 +27,10 @@ std::string choose(const Dictionary& d,
                    const std::vector<std::string>& names) {
     const std::string value = d.getOrDefault<std::string>(key, names.front());
     if (std::find(names.begin(), names.end(), value) == names.end()) {
-        std::vector<std::string> sorted = names;
-        std::sort(sorted.begin(), sorted.end());
-        sorted.erase(std::unique(sorted.begin(), sorted.end()), sorted.end());
-        failKey(d, key, "unknown '" + value + "'; valid: " + joined(sorted));
+        std::vector<std::string> unique = names;
+        std::sort(unique.begin(), unique.end());
+        unique.erase(std::unique(unique.begin(), unique.end()), unique.end());
+        failKey(d, key, unknownNameMessage(value, unique));
     }
     return value;
 }
@@ -115,10 +108,12 @@ Layer layerByName(const Dictionary& d, std::string_view key, const std::string& 
             return l;
         }
     }
-    failKey(d, key,
-            "unknown layer '" + name +
-                "'; valid: boundary, geometry, levelSet, particles, screenSpace, surface, volume, "
-                "whitewater");
+    std::vector<std::string> names;
+    for (Layer l : {Layer::surface, Layer::geometry, Layer::boundary, Layer::volume,
+                    Layer::levelSet, Layer::particles, Layer::whitewater, Layer::screenSpace}) {
+        names.emplace_back(layerName(l));
+    }
+    failKey(d, key, unknownNameMessage(name, names));
 }
 
 }  // namespace
@@ -288,8 +283,7 @@ RenderSettings RenderSettings::read(const Dictionary& dict) {
         try {
             ColorMap::byName(p.colourMap);
         } catch (const Error&) {
-            failKey(*d, "colourMap",
-                    "unknown '" + p.colourMap + "'; valid: " + joined(ColorMap::names()));
+            failKey(*d, "colourMap", unknownNameMessage(p.colourMap, ColorMap::names()));
         }
         if (d->found("range")) {
             const auto& t = d->tokens("range");

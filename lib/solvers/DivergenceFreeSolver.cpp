@@ -29,19 +29,7 @@ DivergenceFreeSolver::DivergenceFreeSolver(Settings settings) : settings_(settin
 DivergenceFreeSolver::DivergenceFreeSolver(const Dictionary& d, const FluidSystem& system) {
     (void)system;
     const auto positive = [](double v) { return v > 0 && std::isfinite(v); };
-    settings_.maxDensityError =
-        d.getCheckOrDefault<double>("maxDensityError", 0.1, positive, "a tolerance > 0 (%)");
-    const std::string norm = d.getOrDefault<std::string>("errorNorm", "average");
-    if (norm != "average" && norm != "maximum") {
-        throw Error::at(d.location("errorNorm"), d.scopedKey("errorNorm"),
-                        "expected average or maximum, found '" + norm + "'");
-    }
-    settings_.maximumNorm = norm == "maximum";
-    settings_.minIterations = d.getCheckOrDefault<int>(
-        "minIterations", 2, [](int v) { return v >= 0; }, "an iteration count >= 0");
-    settings_.maxIterations = d.getCheckOrDefault<int>(
-        "maxIterations", 100, [&](int v) { return v >= std::max(settings_.minIterations, 1); },
-        "an iteration count >= max(minIterations, 1)");
+    settings_.read(d);
     settings_.divergenceFree = d.getOrDefault<bool>("divergenceFree", true);
     settings_.maxDivergenceError =
         d.getCheckOrDefault<double>("maxDivergenceError", 0.1, positive, "a tolerance > 0 (%)");
@@ -217,7 +205,7 @@ void DivergenceFreeSolver::densitySolve(FluidSystem& system, Real dt, PressureSt
             q_[i] = e * inv2 * alpha_[i] / rho[i];
         });
         err = system.relativeError(excess_);
-        const double norm = settings_.maximumNorm ? err.maximum : err.average;
+        const double norm = settings_.measure(err.average, err.maximum);
         if ((norm <= settings_.maxDensityError && iterations >= settings_.minIterations) ||
             iterations >= settings_.maxIterations) {
             break;
@@ -327,9 +315,8 @@ PressureStats DivergenceFreeSolver::step(FluidSystem& system, Real dt) {
 
 std::string DivergenceFreeSolver::describe() const {
     std::ostringstream s;
-    s << "DFSPH: density solve to " << settings_.maxDensityError << "% "
-      << (settings_.maximumNorm ? "maximum" : "average") << " (" << settings_.minIterations
-      << " to " << settings_.maxIterations << " iterations)";
+    s << "DFSPH: density solve to " << settings_.maxDensityError << "% " << settings_.normName()
+      << " (" << settings_.minIterations << " to " << settings_.maxIterations << " iterations)";
     if (settings_.divergenceFree) {
         s << ", divergence solve to " << settings_.maxDivergenceError << "% per step ("
           << settings_.minIterationsV << " to " << settings_.maxIterationsV << " iterations)";

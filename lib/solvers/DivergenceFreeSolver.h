@@ -1,5 +1,6 @@
 #pragma once
 
+#include "solvers/DensityTolerance.h"
 #include "solvers/PressureSolver.h"
 #include "sph/VectorField.h"
 
@@ -72,11 +73,9 @@ namespace spindrift::solvers {
 class DivergenceFreeSolver final : public PressureSolver {
 public:
     /// What the solver is told (the table above).
-    struct Settings {
-        double maxDensityError = 0.1;  ///< %
-        bool maximumNorm = false;      ///< errorNorm maximum
-        int minIterations = 2;
-        int maxIterations = 100;
+    /// The stopping rule (DensityTolerance: maxDensityError, errorNorm, minIterations,
+    /// maxIterations), then this solver's own keys.
+    struct Settings : DensityTolerance {
         bool divergenceFree = true;
         double maxDivergenceError = 0.1;  ///< %, dt times the rate
         int minIterationsV = 1;

@@ -27,15 +27,9 @@ struct alignas(64) Partial {
 
 void FluidSettings::readSchemes(const Dictionary& schemes) {
     if (const Dictionary* b = schemes.findDict("boundary")) {
-        const std::string type = b->getOrDefault<std::string>("type", "akinci2012");
-        if (type == "akinci2012") {
-            boundary = BoundaryHandling::akinci2012;
-        } else if (type == "penalty") {
-            boundary = BoundaryHandling::penalty;
-        } else {
-            throw Error::at(b->location("type"), b->scopedKey("type"),
-                            "unknown '" + type + "'; valid: akinci2012, penalty");
-        }
+        boundary = b->getChoiceOrDefault<BoundaryHandling>(
+            "type", BoundaryHandling::akinci2012,
+            {{"akinci2012", BoundaryHandling::akinci2012}, {"penalty", BoundaryHandling::penalty}});
         const auto nonNegative = [](double v) { return v >= 0 && std::isfinite(v); };
         const auto positive = [](double v) { return v > 0 && std::isfinite(v); };
         if (b->found("viscosity")) {
@@ -59,15 +53,8 @@ void FluidSettings::readSchemes(const Dictionary& schemes) {
         }
     }
     if (const Dictionary* v = schemes.findDict("viscosity")) {
-        const std::string type = v->getOrDefault<std::string>("type", "laplacian");
-        if (type == "laplacian") {
-            viscosity = true;
-        } else if (type == "none") {
-            viscosity = false;
-        } else {
-            throw Error::at(v->location("type"), v->scopedKey("type"),
-                            "unknown '" + type + "'; valid: laplacian, none");
-        }
+        viscosity =
+            v->getChoiceOrDefault<bool>("type", true, {{"laplacian", true}, {"none", false}});
     }
 }
 

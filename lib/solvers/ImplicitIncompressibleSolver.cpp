@@ -34,20 +34,7 @@ ImplicitIncompressibleSolver::ImplicitIncompressibleSolver(Settings settings)
 ImplicitIncompressibleSolver::ImplicitIncompressibleSolver(const Dictionary& d,
                                                            const FluidSystem& system) {
     (void)system;
-    const auto positive = [](double v) { return v > 0 && std::isfinite(v); };
-    settings_.maxDensityError =
-        d.getCheckOrDefault<double>("maxDensityError", 0.1, positive, "a tolerance > 0 (%)");
-    const std::string norm = d.getOrDefault<std::string>("errorNorm", "average");
-    if (norm != "average" && norm != "maximum") {
-        throw Error::at(d.location("errorNorm"), d.scopedKey("errorNorm"),
-                        "expected average or maximum, found '" + norm + "'");
-    }
-    settings_.maximumNorm = norm == "maximum";
-    settings_.minIterations = d.getCheckOrDefault<int>(
-        "minIterations", 2, [](int v) { return v >= 1; }, "an iteration count >= 1");
-    settings_.maxIterations = d.getCheckOrDefault<int>(
-        "maxIterations", 100, [&](int v) { return v >= settings_.minIterations; },
-        "an iteration count >= minIterations (" + std::to_string(settings_.minIterations) + ")");
+    settings_.read(d);
     settings_.omega = d.getCheckOrDefault<double>(
         "omega", 0.5, [](double v) { return v > 0 && v <= 1; }, "a relaxation 0 < omega <= 1");
     settings_.warmStart = d.getOrDefault<bool>("warmStart", true);
@@ -216,7 +203,7 @@ PressureStats ImplicitIncompressibleSolver::step(FluidSystem& system, Real dt) {
         densitiesAndPressures(system);
         ++iterations;
         err = system.relativeError(excess_);
-        const double norm = settings_.maximumNorm ? err.maximum : err.average;
+        const double norm = settings_.measure(err.average, err.maximum);
         if ((norm <= tolerance && iterations >= settings_.minIterations) ||
             iterations >= settings_.maxIterations) {
             break;
@@ -246,8 +233,7 @@ PressureStats ImplicitIncompressibleSolver::step(FluidSystem& system, Real dt) {
 
 std::string ImplicitIncompressibleSolver::describe() const {
     std::ostringstream s;
-    s << "IISPH (relaxed Jacobi, omega " << settings_.omega << "), "
-      << (settings_.maximumNorm ? "maximum" : "average")
+    s << "IISPH (relaxed Jacobi, omega " << settings_.omega << "), " << settings_.normName()
       << " density error <= " << settings_.maxDensityError << "%, " << settings_.minIterations
       << " to " << settings_.maxIterations << " iterations, warm start "
       << (settings_.warmStart ? "on" : "off") << ", pressure clamping "

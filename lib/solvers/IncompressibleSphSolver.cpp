@@ -34,22 +34,6 @@ constexpr char kFree = 0;     // an unknown
 constexpr char kClamped = 1;  // held at p = 0 because its pressure came out negative
 constexpr char kHeld = 2;     // held at p = 0: isolated, free surface (brookshaw), pinned
 
-template <class E>
-E readChoice(const Dictionary& d,
-             const std::string& key,
-             const std::string& fallback,
-             const std::vector<std::pair<std::string, E>>& choices) {
-    const std::string word = d.getOrDefault<std::string>(key, fallback);
-    std::string valid;
-    for (const auto& [name, value] : choices) {
-        if (name == word) {
-            return value;
-        }
-        valid += (valid.empty() ? "" : ", ") + name;
-    }
-    throw Error::at(d.location(key), d.scopedKey(key), "unknown '" + word + "'; valid: " + valid);
-}
-
 bool symmetricSolver(IncompressibleSphSolver::LinearSolver s) {
     return s == IncompressibleSphSolver::LinearSolver::cholmod ||
            s == IncompressibleSphSolver::LinearSolver::conjugateGradient;
@@ -175,14 +159,15 @@ IncompressibleSphSolver::IncompressibleSphSolver(const Settings& settings) : set
 IncompressibleSphSolver::IncompressibleSphSolver(const Dictionary& d, const FluidSystem& system) {
     (void)system;
     Settings s;
-    s.laplacian =
-        readChoice<Laplacian>(d, "laplacian", "iisph",
-                              {{"iisph", Laplacian::iisph}, {"brookshaw", Laplacian::brookshaw}});
-    s.source = readChoice<Source>(d, "source", "densityInvariant",
-                                  {{"densityInvariant", Source::densityInvariant},
-                                   {"velocityDivergence", Source::velocityDivergence}});
-    s.linearSolver = readChoice<LinearSolver>(
-        d, "linearSolver", s.laplacian == Laplacian::iisph ? "umfpack" : "cholmod",
+    s.laplacian = d.getChoiceOrDefault<Laplacian>(
+        "laplacian", Laplacian::iisph,
+        {{"iisph", Laplacian::iisph}, {"brookshaw", Laplacian::brookshaw}});
+    s.source = d.getChoiceOrDefault<Source>("source", Source::densityInvariant,
+                                            {{"densityInvariant", Source::densityInvariant},
+                                             {"velocityDivergence", Source::velocityDivergence}});
+    s.linearSolver = d.getChoiceOrDefault<LinearSolver>(
+        "linearSolver",
+        s.laplacian == Laplacian::iisph ? LinearSolver::umfpack : LinearSolver::cholmod,
         {{"umfpack", LinearSolver::umfpack},
          {"cholmod", LinearSolver::cholmod},
          {"conjugateGradient", LinearSolver::conjugateGradient},
@@ -207,8 +192,8 @@ IncompressibleSphSolver::IncompressibleSphSolver(const Dictionary& d, const Flui
         "a fraction of the rest density in (0, 1]");
     s.densityRelaxation = d.getCheckOrDefault<double>(
         "densityRelaxation", 1.0, [](double v) { return v > 0 && v <= 1; }, "a fraction in (0, 1]");
-    s.boundaryPressure = readChoice<BoundaryPressure>(
-        d, "boundaryPressure", "mirrored",
+    s.boundaryPressure = d.getChoiceOrDefault<BoundaryPressure>(
+        "boundaryPressure", BoundaryPressure::mirrored,
         {{"mirrored", BoundaryPressure::mirrored}, {"akinci", BoundaryPressure::akinci}});
     settings_ = s;
 }

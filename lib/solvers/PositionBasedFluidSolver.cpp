@@ -24,19 +24,7 @@ PositionBasedFluidSolver::Settings readSettings(const Dictionary& d) {
     PositionBasedFluidSolver::Settings s;
     const auto positive = [](double v) { return v > 0 && std::isfinite(v); };
     const auto nonNegative = [](double v) { return v >= 0 && std::isfinite(v); };
-    s.maxDensityError = d.getCheckOrDefault<double>("maxDensityError", 0.1, positive,
-                                                    "a tolerance > 0 (% of rho0)");
-    const std::string norm = d.getOrDefault<std::string>("errorNorm", "average");
-    if (norm != "average" && norm != "maximum") {
-        throw Error::at(d.location("errorNorm"), d.scopedKey("errorNorm"),
-                        "unknown '" + norm + "'; valid: average, maximum");
-    }
-    s.maximumNorm = norm == "maximum";
-    s.minIterations = d.getCheckOrDefault<int>(
-        "minIterations", 2, [](int v) { return v >= 0; }, "an iteration count >= 0");
-    s.maxIterations = d.getCheckOrDefault<int>(
-        "maxIterations", 100, [&](int v) { return v >= std::max(s.minIterations, 1); },
-        "an iteration count >= 1 and >= minIterations (" + std::to_string(s.minIterations) + ")");
+    s.read(d);
     s.relaxation =
         d.getCheckOrDefault<double>("relaxation", 1e-4, nonNegative, "a relaxation >= 0");
     s.tensileInstability = d.getOrDefault<bool>("tensileInstability", false);
@@ -57,12 +45,7 @@ PositionBasedFluidSolver::Settings readSettings(const Dictionary& d) {
 PositionBasedFluidSolver::PositionBasedFluidSolver(const Settings& settings,
                                                    const FluidSystem& system)
     : settings_(settings) {
-    if (!(settings_.maxDensityError > 0) || settings_.maxIterations < 1 ||
-        settings_.maxIterations < settings_.minIterations) {
-        throw Error(
-            "PositionBasedFluidSolver: expected maxDensityError > 0 and "
-            "minIterations <= maxIterations, maxIterations >= 1");
-    }
+    settings_.check("PositionBasedFluidSolver");
     // eq. (11)'s prototype, k dt^2 = rho0^2 / (2 m^2 S), and D0 = (m / rho0)^2 S.
     d0_ = 1 / (2 * PredictiveCorrectiveSolver::prototypeStiffness(
                        system.kernel(), system.settings().spacing, system.settings().mass,
@@ -76,8 +59,8 @@ PositionBasedFluidSolver::PositionBasedFluidSolver(const Dictionary& dict,
 std::string PositionBasedFluidSolver::describe() const {
     std::ostringstream s;
     s << "PBF (position based fluids): maxDensityError " << settings_.maxDensityError << "% ("
-      << (settings_.maximumNorm ? "maximum" : "average") << "), " << settings_.minIterations
-      << " to " << settings_.maxIterations << " iterations, relaxation " << settings_.relaxation
+      << settings_.normName() << "), " << settings_.minIterations << " to "
+      << settings_.maxIterations << " iterations, relaxation " << settings_.relaxation
       << " D0 (D0 = " << d0_ << " 1/m^2)";
     if (settings_.tensileInstability) {
         s << ", s_corr k " << settings_.k << " n " << settings_.n << " deltaQ " << settings_.deltaQ
@@ -298,7 +281,7 @@ PressureStats PositionBasedFluidSolver::step(FluidSystem& system, Real dt) {
     while (true) {
         std::visit([&](const auto& k) { multipliers(k, system); }, system.kernel());
         err = PredictiveCorrectiveSolver::densityError(density_, rho0);
-        const double measured = settings_.maximumNorm ? err.maximum : err.average;
+        const double measured = settings_.measure(err.average, err.maximum);
         if ((done >= settings_.minIterations && measured <= settings_.maxDensityError) ||
             done >= settings_.maxIterations) {
             break;

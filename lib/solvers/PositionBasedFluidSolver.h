@@ -1,5 +1,6 @@
 #pragma once
 
+#include "solvers/DensityTolerance.h"
 #include "solvers/PressureSolver.h"
 #include "sph/VectorField.h"
 
@@ -71,11 +72,9 @@ namespace spindrift::solvers {
 /// ```
 class PositionBasedFluidSolver final : public PressureSolver {
 public:
-    struct Settings {
-        double maxDensityError = 0.1;  ///< %
-        bool maximumNorm = false;      ///< errorNorm maximum
-        int minIterations = 2;
-        int maxIterations = 100;
+    /// The stopping rule (DensityTolerance: maxDensityError, errorNorm, minIterations,
+    /// maxIterations), then this solver's own keys.
+    struct Settings : DensityTolerance {
         double relaxation = 1e-4;
         bool tensileInstability = false;
         double k = 0.1;

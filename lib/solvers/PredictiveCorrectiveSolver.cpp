@@ -97,12 +97,7 @@ PredictiveCorrectiveSolver::PredictiveCorrectiveSolver(const Settings& settings,
                                      system.settings().spacing,
                                      system.settings().mass,
                                      system.settings().restDensity)) {
-    if (!(settings_.maxDensityError > 0) || settings_.minIterations < 1 ||
-        settings_.maxIterations < settings_.minIterations) {
-        throw Error(
-            "PredictiveCorrectiveSolver: expected maxDensityError > 0 and 1 <= "
-            "minIterations <= maxIterations");
-    }
+    settings_.check("PredictiveCorrectiveSolver");
 }
 
 namespace {
@@ -111,23 +106,7 @@ PredictiveCorrectiveSolver::Settings readSettings(const Dictionary& d,
                                                   PredictiveCorrectiveSolver::Stiffness s) {
     PredictiveCorrectiveSolver::Settings out;
     out.stiffness = s;
-    out.maxDensityError = d.getCheckOrDefault<double>(
-        "maxDensityError", 0.1, [](double v) { return v > 0 && std::isfinite(v); },
-        "a tolerance > 0 (% of rho0)");
-    const std::string norm = d.getOrDefault<std::string>("errorNorm", "average");
-    if (norm == "average") {
-        out.errorNorm = PredictiveCorrectiveSolver::ErrorNorm::average;
-    } else if (norm == "maximum") {
-        out.errorNorm = PredictiveCorrectiveSolver::ErrorNorm::maximum;
-    } else {
-        throw Error::at(d.location("errorNorm"), d.scopedKey("errorNorm"),
-                        "unknown '" + norm + "'; valid: average, maximum");
-    }
-    out.minIterations = d.getCheckOrDefault<int>(
-        "minIterations", 3, [](int v) { return v >= 1; }, "an iteration count >= 1");
-    out.maxIterations = d.getCheckOrDefault<int>(
-        "maxIterations", 100, [&](int v) { return v >= out.minIterations; },
-        "an iteration count >= minIterations (" + std::to_string(out.minIterations) + ")");
+    out.read(d);
     return out;
 }
 
@@ -145,8 +124,8 @@ std::string PredictiveCorrectiveSolver::type() const {
 std::string PredictiveCorrectiveSolver::describe() const {
     std::ostringstream s;
     s << type() << " (iterative EOS, Algorithm 3): maxDensityError " << settings_.maxDensityError
-      << "% (" << (settings_.errorNorm == ErrorNorm::average ? "average" : "maximum") << "), "
-      << settings_.minIterations << " to " << settings_.maxIterations << " iterations, ";
+      << "% (" << settings_.normName() << "), " << settings_.minIterations << " to "
+      << settings_.maxIterations << " iterations, ";
     if (settings_.stiffness == Stiffness::prototype) {
         s << "prototype stiffness k dt^2 = " << prototypeK_ << " m^2 (eq. 11)";
     } else {
@@ -267,8 +246,7 @@ PressureStats PredictiveCorrectiveSolver::step(FluidSystem& system, Real dt) {
         std::visit([&](const auto& k) { predictDensities(k, system); }, system.kernel());
         ++iterations;
         err = densityError(rhoPredicted_, rho0);
-        const double measured =
-            settings_.errorNorm == ErrorNorm::average ? err.average : err.maximum;
+        const double measured = settings_.measure(err.average, err.maximum);
         if (restored ||
             (iterations >= settings_.minIterations && measured <= settings_.maxDensityError)) {
             break;

@@ -1,5 +1,6 @@
 #pragma once
 
+#include "solvers/DensityTolerance.h"
 #include "solvers/FluidSystem.h"
 #include "solvers/PressureSolver.h"
 #include "sph/VectorField.h"
@@ -73,14 +74,11 @@ public:
         prototype,     ///< PCISPH, eq. (11)
         localPoisson,  ///< LPSPH, eq. (12)
     };
-    enum class ErrorNorm { average, maximum };
-
-    struct Settings {
+    /// The stopping rule (DensityTolerance; at least 3 iterations by default), then the
+    /// stiffness.
+    struct Settings : DensityTolerance {
+        Settings() { minIterations = 3; }
         Stiffness stiffness = Stiffness::prototype;
-        double maxDensityError = 0.1;  ///< %
-        ErrorNorm errorNorm = ErrorNorm::average;
-        int minIterations = 3;
-        int maxIterations = 100;
     };
 
     PredictiveCorrectiveSolver(const Settings& settings, const FluidSystem& system);

@@ -15,15 +15,14 @@ namespace {}  // namespace
 std::unique_ptr<EquationOfState> StateEquationSolver::readEquationOfState(const Dictionary& d,
                                                                           double rho0) {
     const auto positive = [](double v) { return v > 0 && std::isfinite(v); };
-    const std::string type = d.getOrDefault<std::string>("type", "tait");
+    enum class Type { tait, linear, linearRatio };
+    const Type type = d.getChoiceOrDefault<Type>(
+        "type", Type::tait,
+        {{"tait", Type::tait}, {"linear", Type::linear}, {"linearRatio", Type::linearRatio}});
     const bool clamp = d.getOrDefault<bool>("clampNegative", true);
-    double gamma = 1;
-    if (type == "tait") {
-        gamma = d.getCheckOrDefault<double>("gamma", 7.0, positive, "an exponent > 0");
-    } else if (type != "linear" && type != "linearRatio") {
-        throw Error::at(d.location("type"), d.scopedKey("type"),
-                        "unknown '" + type + "'; valid: linear, linearRatio, tait");
-    }
+    const double gamma =
+        type == Type::tait ? d.getCheckOrDefault<double>("gamma", 7.0, positive, "an exponent > 0")
+                           : 1.0;
     const bool hasK = d.found("k");
     const bool hasC = d.found("soundSpeed");
     if (hasK == hasC) {
@@ -36,14 +35,15 @@ std::unique_ptr<EquationOfState> StateEquationSolver::readEquationOfState(const 
         k = d.getCheck<double>("k", positive, "a stiffness > 0");
     } else {
         const double c = d.getCheck<double>("soundSpeed", positive, "a speed > 0 (m/s)");
-        k = type == "tait" ? rho0 * c * c / gamma : (type == "linear" ? c * c : rho0 * c * c);
+        k = type == Type::tait ? rho0 * c * c / gamma
+                               : (type == Type::linear ? c * c : rho0 * c * c);
     }
     const auto r0 = static_cast<Real>(rho0);
     const auto kr = static_cast<Real>(k);
-    if (type == "tait") {
+    if (type == Type::tait) {
         return std::make_unique<TaitEquationOfState>(r0, kr, static_cast<Real>(gamma), clamp);
     }
-    if (type == "linear") {
+    if (type == Type::linear) {
         return std::make_unique<LinearEquationOfState>(r0, kr, clamp);
     }
     return std::make_unique<RatioEquationOfState>(r0, kr, clamp);

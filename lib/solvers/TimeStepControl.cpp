@@ -9,17 +9,10 @@ namespace spindrift::solvers {
 TimeStepControl::TimeStepControl(const Dictionary& dict, double fixedDeltaT)
     : fixedDeltaT_(fixedDeltaT) {
     const auto positive = [](double v) { return v > 0 && std::isfinite(v); };
-    const std::string type = dict.getOrDefault<std::string>("type", "cfl");
-    if (type == "cfl") {
-        type_ = Type::cfl;
-    } else if (type == "fixed") {
-        type_ = Type::fixed;
-    } else if (type == "iterationFeedback") {
-        type_ = Type::iterationFeedback;
-    } else {
-        throw Error::at(dict.location("type"), dict.scopedKey("type"),
-                        "unknown '" + type + "'; valid: cfl, fixed, iterationFeedback");
-    }
+    type_ = dict.getChoiceOrDefault<Type>("type", Type::cfl,
+                                          {{"cfl", Type::cfl},
+                                           {"fixed", Type::fixed},
+                                           {"iterationFeedback", Type::iterationFeedback}});
     cfl_ = dict.getCheckOrDefault<double>("cfl", 0.4, positive, "a positive number");
     maxDeltaT_ = dict.getCheckOrDefault<double>("maxDeltaT", 0.005, positive, "a positive time");
     minDeltaT_ = dict.getCheckOrDefault<double>("minDeltaT", 1e-8, positive, "a positive time");

@@ -44,13 +44,8 @@ NeighbourScheme readNeighbourScheme(const Dictionary& d) {
             return s;
         }
     }
-    const std::vector<std::string> valid = neighbourSchemeNames();
-    std::string list;
-    for (const std::string& n : valid) {
-        list += (list.empty() ? "" : ", ") + n;
-    }
     throw Error::at(d.location("type"), d.scopedKey("type"),
-                    "unknown '" + name + "'; valid: " + list + didYouMean(name, valid));
+                    unknownNameMessage(name, neighbourSchemeNames()));
 }
 
 }  // namespace spindrift::sph

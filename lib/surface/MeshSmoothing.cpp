@@ -11,17 +11,9 @@ namespace spindrift::surface {
 
 MeshSmoothing::Settings MeshSmoothing::read(const Dictionary& d) {
     Settings s;
-    const std::string type = d.getOrDefault<std::string>("type", "none");
-    if (type == "none") {
-        s.type = Type::none;
-    } else if (type == "laplacian") {
-        s.type = Type::laplacian;
-    } else if (type == "taubin") {
-        s.type = Type::taubin;
-    } else {
-        throw Error::at(d.location("type"), d.scopedKey("type"),
-                        "unknown '" + type + "'; valid: laplacian, none, taubin");
-    }
+    s.type = d.getChoiceOrDefault<Type>(
+        "type", Type::none,
+        {{"none", Type::none}, {"laplacian", Type::laplacian}, {"taubin", Type::taubin}});
     s.iterations = d.getCheckOrDefault<int>(
         "iterations", s.iterations, [](int v) { return v >= 0; }, "a count >= 0");
     s.lambda = d.getCheckOrDefault<double>(

@@ -105,29 +105,17 @@ FoamSettings FoamSettings::read(const Dictionary& d) {
             throw Error::at(domain->location("max"), domain->scopedKey("max"),
                             "expected every component greater than min's");
         }
-        const std::string outside = domain->getOrDefault<std::string>("outside", "kill");
-        if (outside == "kill") {
-            s.outside = OutsidePolicy::kill;
-        } else if (outside == "clamp") {
-            s.outside = OutsidePolicy::clamp;
-        } else {
-            throw Error::at(domain->location("outside"), domain->scopedKey("outside"),
-                            "expected kill or clamp, found '" + outside + "'");
-        }
+        s.outside = domain->getChoiceOrDefault<OutsidePolicy>(
+            "outside", OutsidePolicy::kill,
+            {{"kill", OutsidePolicy::kill}, {"clamp", OutsidePolicy::clamp}});
     }
 
     s.maxParticles = d.getCheckOrDefault<long>(
         "maxParticles", 10'000'000, [](long v) { return v >= 0 && v < (1L << 31); },
         "an integer in [0, 2^31)");
-    const std::string policy = d.getOrDefault<std::string>("budgetPolicy", "shortestLifetime");
-    if (policy == "shortestLifetime") {
-        s.budgetPolicy = BudgetPolicy::shortestLifetime;
-    } else if (policy == "oldest") {
-        s.budgetPolicy = BudgetPolicy::oldest;
-    } else {
-        throw Error::at(d.location("budgetPolicy"), d.scopedKey("budgetPolicy"),
-                        "expected shortestLifetime or oldest, found '" + policy + "'");
-    }
+    s.budgetPolicy = d.getChoiceOrDefault<BudgetPolicy>(
+        "budgetPolicy", BudgetPolicy::shortestLifetime,
+        {{"shortestLifetime", BudgetPolicy::shortestLifetime}, {"oldest", BudgetPolicy::oldest}});
 
     if (d.found("particleSpacing")) {
         s.particleSpacing =

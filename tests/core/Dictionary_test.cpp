@@ -372,3 +372,30 @@ TEST(Dictionary, RawModeKeepsDirectivesAndMacros) {
 
 }  // namespace
 }  // namespace spindrift
+
+namespace spindrift {
+namespace {
+
+enum class Colour { red, green, blue };
+
+TEST(Dictionary, GetChoiceMapsWordsToValuesAndNamesTheValidOnes) {
+    const Dictionary d = Dictionary::parse("a green;\nb gren;\nc 3;", "choices");
+    const auto choices = {std::pair{"red", Colour::red}, std::pair{"green", Colour::green},
+                          std::pair{"blue", Colour::blue}};
+    EXPECT_EQ(d.getChoice<Colour>("a", choices), Colour::green);
+    EXPECT_EQ(d.getChoiceOrDefault<Colour>("missing", Colour::blue, choices), Colour::blue);
+    EXPECT_EQ(d.defaultsUsed(), std::vector<std::string>{"missing blue"});
+    try {
+        d.getChoice<Colour>("b", choices);
+        FAIL() << "no error";
+    } catch (const Error& e) {
+        EXPECT_STREQ(e.what(),
+                     "choices:2: b: unknown 'gren'; valid: blue, green, red (did you mean "
+                     "'green'?)");
+    }
+    EXPECT_THROW(d.getChoice<Colour>("c", choices), Error);
+    EXPECT_THROW(d.getChoice<Colour>("missing", choices), Error);
+}
+
+}  // namespace
+}  // namespace spindrift

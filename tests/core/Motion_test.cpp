@@ -52,7 +52,7 @@ TEST(Motion, Errors) {
               "sampleDict:2: motion/values: expected increasing times, found 0 after 0");
     EXPECT_EQ(error("motion { type spin; }"),
               "sampleDict:1: motion/type: unknown 'spin'; valid: constantVelocity, none, rotation, "
-              "table");
+              "static, table");
     EXPECT_EQ(error("motion { type rotation; origin (0 0 0); axis (0 0 1); }"),
               "sampleDict:1: motion/omega: expected one of 'omega' (rad/s) or 'rpm'");
 }

@@ -163,7 +163,8 @@ TEST(RenderSettings, ErrorsNameFileLineKeyExpectedAndFound) {
               "'samples'?)");
     EXPECT_EQ(
         errorOf("background { type gradiant; }\n" + views),
-        "system/renderDict:1: background/type: unknown 'gradiant'; valid: gradient, sky, uniform");
+        "system/renderDict:1: background/type: unknown 'gradiant'; valid: gradient, sky, uniform "
+        "(did you mean 'gradient'?)");
     EXPECT_EQ(
         errorOf("particles { colourMap jet; }\n" + views),
         "system/renderDict:1: particles/colourMap: unknown 'jet'; valid: coolWarm, grey, viridis");
@@ -173,8 +174,9 @@ TEST(RenderSettings, ErrorsNameFileLineKeyExpectedAndFound) {
     EXPECT_EQ(
         errorOf(
             R"(views { a { camera { position (0 -3 1); lookAt (0 0 0); } draw (surfaces); } })"),
-        "system/renderDict:1: views/a/draw: unknown layer 'surfaces'; valid: boundary, geometry, "
-        "levelSet, particles, screenSpace, surface, volume, whitewater");
+        "system/renderDict:1: views/a/draw: unknown 'surfaces'; valid: boundary, geometry, "
+        "levelSet, particles, screenSpace, surface, volume, whitewater (did you mean "
+        "'surface'?)");
     EXPECT_EQ(
         errorOf(R"(views { a { camera { position (0 0 1); lookAt (0 0 0); } draw (surface); } })"),
         "system/renderDict:1: views/a/camera/up: expected a direction not parallel to the "

@@ -360,8 +360,8 @@ TEST(IncompressibleSphSolver, ReadsItsDictionaryAndRejectsMismatchedSolvers) {
               "sphSolution:2: linearSolver: expected umfpack or biCGSTAB for laplacian iisph (its "
               "matrix D G is not symmetric), found 'cholmod' (which needs laplacian brookshaw)");
     EXPECT_EQ(message("type ISPH; linearSolver superLU;"),
-              "sphSolution:1: linearSolver: unknown 'superLU'; valid: umfpack, cholmod, "
-              "conjugateGradient, biCGSTAB");
+              "sphSolution:1: linearSolver: unknown 'superLU'; valid: biCGSTAB, cholmod, "
+              "conjugateGradient, umfpack");
     EXPECT_EQ(message("type ISPH; freeSurfaceDensity 1.5;"),
               "sphSolution:1: freeSurfaceDensity: expected a fraction of the rest density in (0, "
               "1], found number 1.5");

@@ -221,7 +221,7 @@ TEST(PredictiveCorrectiveSolver, ReadsItsDictionaryAndNamesBadEntries) {
         "maxDensityError 0.05; errorNorm maximum; minIterations 2; "
         "maxIterations 7;");
     EXPECT_EQ(s.settings().maxDensityError, 0.05);
-    EXPECT_EQ(s.settings().errorNorm, PredictiveCorrectiveSolver::ErrorNorm::maximum);
+    EXPECT_TRUE(s.settings().maximumNorm);
     EXPECT_EQ(s.settings().minIterations, 2);
     EXPECT_EQ(s.settings().maxIterations, 7);
     EXPECT_EQ(s.type(), "PCISPH");

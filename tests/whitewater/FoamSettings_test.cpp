@@ -47,7 +47,7 @@ TEST(FoamSettings, BadValuesAreOneLineErrors) {
               "foamDict:1: bubble/drag: expected k_d in [0, 1] (the bubble velocity relaxes "
               "toward the fluid by k_d per step), found number 2");
     EXPECT_NE(errorOf("domain { min (0 0 0); max (1 1 1); outside bounce; }")
-                  .find("domain/outside: expected kill or clamp, found 'bounce'"),
+                  .find("domain/outside: unknown 'bounce'; valid: clamp, kill"),
               std::string::npos);
     EXPECT_NE(errorOf("subSteps 0;").find("subSteps: expected an integer in [1, 10000]"),
               std::string::npos);
