@@ -1,5 +1,6 @@
 // sphSolve: advances the fluid particles of a case in time (lib/solvers/Simulation).
 #include "core/Args.h"
+#include "core/Case.h"
 #include "core/Log.h"
 #include "models/FluidModel.h"
 #include "solvers/Simulation.h"
@@ -8,12 +9,13 @@ int main(int argc, char* argv[]) {
     using namespace spindrift;
     Args args(argc, argv, "sphSolve",
               "Advance the fluid particles in time with the pressure solver of "
-              "system/sphSolution, writing time folders as system/controlDict says");
+              "system/sphSolution (or -dict FILE), writing time folders as "
+              "system/controlDict says");
     args.noTimeOptions();
     return runApplication(args, [&] {
         Log log(args);
         solvers::Simulation::installSignalHandlers();
-        solvers::Simulation simulation(args.casePath(), log, &models::fluidModels());
+        solvers::Simulation simulation(Case(args), log, &models::fluidModels());
         const int status = simulation.run();
         log.end();
         return status;

@@ -1,6 +1,7 @@
 #include "core/Case.h"
 
 #include "core/Args.h"
+#include "core/Log.h"
 
 #include <algorithm>
 #include <set>
@@ -9,10 +10,16 @@ namespace spindrift {
 
 namespace fs = std::filesystem;
 
-TimeWriter::TimeWriter(fs::path timeDir, std::string name, FieldWriteOptions options)
-    : timeDir_(std::move(timeDir)), name_(std::move(name)), options_(std::move(options)) {
+TimeWriter::TimeWriter(fs::path timeDir,
+                       std::string name,
+                       FieldWriteOptions options,
+                       Existing existing)
+    : timeDir_(std::move(timeDir))
+    , name_(std::move(name))
+    , options_(std::move(options))
+    , existing_(existing) {
     std::error_code ec;
-    if (!fs::exists(timeDir_, ec)) {
+    if (existing_ == Existing::replaceFolder || !fs::exists(timeDir_, ec)) {
         whole_.emplace(timeDir_);
     }
 }
@@ -78,7 +85,9 @@ void TimeWriter::commit() {
     if (committed_) {
         return;
     }
-    if (whole_ && !whole_->commitIfAbsent()) {
+    if (whole_ && existing_ == Existing::replaceFolder) {
+        whole_->commit();
+    } else if (whole_ && !whole_->commitIfAbsent()) {
         // Another process made this time meanwhile: swap our sets into it one by one.
         for (const std::string& set : staged_) {
             AtomicDirectory target(timeDir_ / set);
@@ -174,42 +183,36 @@ bool Case::refresh(const std::string& relative) const {
     if (ec || modified == it->second.modified) {
         return false;
     }
-    *it->second.dict = Dictionary::read(file);
+    // The time first: a bad edit is reported once, not at every look until it is mended.
     it->second.modified = modified;
+    *it->second.dict = Dictionary::read(file);
     return true;
 }
 
-TimeName Case::timeNames() const {
-    const Dictionary* control = findDict("system/controlDict");
-    if (!control) {
-        return TimeName();
-    }
-    const std::string format = control->getOrDefault<std::string>("timeFormat", "general");
-    const TimeFormat f =
-        TimeName::parseFormat(format, control->location("timeFormat"), "timeFormat");
-    const int precision = control->getCheckOrDefault<int>(
-        "timePrecision", 6, [](int p) { return p >= 1 && p <= TimeName::maxPrecision; },
-        "an integer from 1 to 30");
-    return TimeName(f, precision);
+ControlSettings Case::control() const {
+    return ControlSettings::readOutput(findDict("system/controlDict"));
 }
 
-FieldWriteOptions Case::writeOptions() const {
-    FieldWriteOptions o;
-    o.format = FieldFormat::ascii;
-    const Dictionary* control = findDict("system/controlDict");
-    if (!control) {
-        return o;
+Vec3d Case::gravity(Log* log) const {
+    const Dictionary* g = findDict("constant/g");
+    if (!g) {
+        const Vec3d standard(0, 0, -9.81);
+        if (log) {
+            log->warning(path("constant/g").string(), ": not found; g = (0 0 -9.81) m/s^2 assumed");
+        }
+        return standard;
     }
-    const std::string format = control->getOrDefault<std::string>("writeFormat", "ascii");
-    if (format == "binary") {
-        o.format = FieldFormat::binary;
-    } else if (format != "ascii") {
-        throw Error::at(control->location("writeFormat"), "writeFormat",
-                        "expected ascii or binary, found '" + format + "'");
-    }
-    o.precision = control->getCheckOrDefault<int>(
-        "writePrecision", 6, [](int p) { return p >= 1 && p <= 30; }, "an integer from 1 to 30");
-    return o;
+    const Vec3d value = g->get<Vec3d>("value");
+    g->markUsed("dimensions");
+    g->reportUnused();
+    return value;
+}
+
+FluidProperties Case::fluidProperties() const {
+    const Dictionary& d = dict("constant/fluidProperties");
+    FluidProperties p(d);
+    d.reportUnused();
+    return p;
 }
 
 std::vector<Instant> Case::times() const {
@@ -222,6 +225,22 @@ std::vector<Instant> Case::selectedTimes(const TimeSelector& select) const {
 
 std::vector<Instant> Case::selectedTimes(const Args& args) const {
     return selectedTimes(TimeSelector::fromArgs(args));
+}
+
+std::vector<Instant> Case::selectedTimes(const Args& args, Log& log, const std::string& set) const {
+    const TimeSelector select = TimeSelector::fromArgs(args);
+    const std::vector<Instant> all = times();
+    for (double missing : select.unmatched(all)) {
+        log.warning("no time folder matches -time value ", missing);
+    }
+    std::vector<Instant> picked = select(all);
+    if (!set.empty()) {
+        std::erase_if(picked, [&](const Instant& t) {
+            std::error_code ec;
+            return !fs::is_regular_file(setPath(t, set) / "positions", ec);
+        });
+    }
+    return picked;
 }
 
 std::vector<std::string> Case::particleSets(const fs::path& folder) const {
@@ -279,9 +298,10 @@ std::vector<Field> Case::readFields(const fs::path& dir, std::vector<Skipped>* s
     return fields;
 }
 
-TimeWriter Case::writeTime(double t) const {
-    const std::string name = timeName(t);
-    return TimeWriter(path(name), name, writeOptions());
+TimeWriter Case::writeTime(double t, TimeWriter::Existing existing) const {
+    const ControlSettings c = control();
+    const std::string name = c.timeName(t);
+    return TimeWriter(path(name), name, c.fieldWriteOptions(), existing);
 }
 
 void Case::writeFields(double t, const std::string& set, std::span<const Field> fields) const {

@@ -1,8 +1,10 @@
 #pragma once
 
 #include "core/AtomicDirectory.h"
+#include "core/ControlSettings.h"
 #include "core/Dictionary.h"
 #include "core/FieldIO.h"
+#include "core/FluidProperties.h"
 #include "core/TimeFolders.h"
 #include "core/TimeName.h"
 #include "core/TimeSelector.h"
@@ -21,6 +23,7 @@ namespace spindrift {
 
 class Args;
 class Case;
+class Log;
 
 /// Writes the particle sets of one time folder so that each appears complete or not at
 /// all. A new time folder is staged whole under a hidden name and renamed at commit(); in an
@@ -35,6 +38,11 @@ class Case;
 /// ```
 class TimeWriter {
 public:
+    /// What writing a time that already exists does: swap in only the sets written
+    /// (sphSurface adding `surface/` to a time sphSolve wrote), or replace the whole folder
+    /// (sphSolve writing a time again: what was derived from the old fluid goes with it).
+    enum class Existing { keepOtherSets, replaceFolder };
+
     TimeWriter(TimeWriter&&) = default;
     ~TimeWriter();
 
@@ -55,11 +63,15 @@ public:
 
 private:
     friend class Case;
-    TimeWriter(std::filesystem::path timeDir, std::string name, FieldWriteOptions options);
+    TimeWriter(std::filesystem::path timeDir,
+               std::string name,
+               FieldWriteOptions options,
+               Existing existing);
 
     std::filesystem::path timeDir_;
     std::string name_;
     FieldWriteOptions options_;
+    Existing existing_;
     std::optional<AtomicDirectory> whole_;                       ///< the time did not exist
     std::vector<std::pair<std::string, AtomicDirectory>> sets_;  ///< the time existed
     std::vector<std::string> staged_;                            ///< set names, in order
@@ -70,8 +82,8 @@ private:
 /// dictionaries (read once and cached, with paths relative to the case), its time folders,
 /// and the particle fields in them, written per controlDict's `writeFormat`
 /// (ascii | binary, default ascii as in OpenFOAM), `writePrecision` (6), `timeFormat`
-/// (general | fixed | scientific, default general) and `timePrecision` (6). A case without
-/// system/controlDict uses those defaults.
+/// (general | fixed | scientific, default general) and `timePrecision` (6), as
+/// ControlSettings reads them. A case without system/controlDict uses those defaults.
 ///
 /// ```cpp
 /// Case run(args);                                        // -case, else "."
@@ -107,12 +119,26 @@ public:
     /// references from dict() stay valid and see the new contents. Returns whether it did.
     bool refresh(const std::string& relative) const;
 
+    /// What controlDict says of naming and writing time folders (ControlSettings::
+    /// readOutput: writeFormat, writePrecision, timeFormat, timePrecision; the defaults
+    /// without a controlDict). sphSolve reads the rest of the file through
+    /// ControlSettings::read(dict("system/controlDict")).
+    ControlSettings control() const;
     /// Time folder names from controlDict's timeFormat and timePrecision.
-    TimeName timeNames() const;
+    TimeName timeNames() const { return control().timeName; }
     /// The folder name of time `t`.
     std::string timeName(double t) const { return timeNames()(t); }
     /// Field file settings from controlDict's writeFormat and writePrecision.
-    FieldWriteOptions writeOptions() const;
+    FieldWriteOptions writeOptions() const { return control().fieldWriteOptions(); }
+
+    /// `constant/g`'s `value`, m/s^2, as OpenFOAM writes the file (`dimensions` optional).
+    /// The one policy of every application: a case without the file has standard gravity,
+    /// (0 0 -9.81), and `log`, when given, says so in one warning. A file that is there
+    /// must be right (an Error names file, line and key).
+    Vec3d gravity(Log* log = nullptr) const;
+    /// `constant/fluidProperties`, read and checked whole (unknown keys are an Error);
+    /// required: an Error naming the file when it is missing.
+    FluidProperties fluidProperties() const;
 
     /// Every time folder, sorted by value, 0 included.
     std::vector<Instant> times() const;
@@ -120,6 +146,11 @@ public:
     std::vector<Instant> selectedTimes(const TimeSelector& select) const;
     /// The times picked by the application's `-time` and `-latestTime`.
     std::vector<Instant> selectedTimes(const Args& args) const;
+    /// As selectedTimes(args), with one warning through `log` for each `-time` value that
+    /// no folder matches; with `set`, only the times that hold `<set>/positions`.
+    std::vector<Instant> selectedTimes(const Args& args,
+                                       Log& log,
+                                       const std::string& set = {}) const;
 
     std::filesystem::path timePath(const Instant& t) const { return path(t.name); }
     std::filesystem::path setPath(const Instant& t, const std::string& set) const {
@@ -144,7 +175,8 @@ public:
                                   std::vector<Skipped>* skipped = nullptr) const;
 
     /// Starts writing time `t` (see TimeWriter).
-    TimeWriter writeTime(double t) const;
+    TimeWriter writeTime(double t,
+                         TimeWriter::Existing existing = TimeWriter::Existing::keepOtherSets) const;
     /// Writes one set of time `t` atomically: `writeTime(t)`, writeFields, commit.
     void writeFields(double t, const std::string& set, std::span<const Field> fields) const;
     void writeFields(double t, const std::string& set, std::initializer_list<Field> fields) const {

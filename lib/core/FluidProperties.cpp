@@ -1,8 +1,10 @@
-#include "solvers/FluidProperties.h"
+#include "core/FluidProperties.h"
 
+#include <algorithm>
 #include <cmath>
+#include <sstream>
 
-namespace spindrift::solvers {
+namespace spindrift {
 
 namespace {
 
@@ -13,7 +15,15 @@ Phase readPhase(const Dictionary& d, const std::string& name) {
         "rho0", [](double v) { return v > 0 && std::isfinite(v); }, "a positive density (kg/m^3)");
     p.nu = d.getCheckOrDefault<double>(
         "nu", 0.0, [](double v) { return v >= 0 && std::isfinite(v); }, "a viscosity >= 0 (m^2/s)");
+    p.rho0At = d.location("rho0");
+    p.nuAt = d.location("nu");
     return p;
+}
+
+std::string number(double v) {
+    std::ostringstream s;
+    s << v;
+    return s.str();
 }
 
 }  // namespace
@@ -37,13 +47,6 @@ FluidProperties::FluidProperties(const Dictionary& dict) {
     }
 }
 
-FluidProperties FluidProperties::read(const std::filesystem::path& file) {
-    const Dictionary d = Dictionary::read(file);
-    FluidProperties p(d);
-    d.reportUnused();
-    return p;
-}
-
 const Phase& FluidProperties::phase(Index i) const {
     if (i < 0 || static_cast<std::size_t>(i) >= phases_.size()) {
         throw Error("fluidProperties: phase " + std::to_string(i) + " is not defined; there " +
@@ -53,18 +56,43 @@ const Phase& FluidProperties::phase(Index i) const {
     return phases_[static_cast<std::size_t>(i)];
 }
 
+Phase FluidProperties::singleFluid(std::span<const Index> used) const {
+    return common(used, true);
+}
+
 double FluidProperties::restDensity() const {
+    return common({}, false).rho0;
+}
+
+Phase FluidProperties::common(std::span<const Index> used, bool viscosityToo) const {
     if (phases_.empty()) {
         throw Error("fluidProperties: no phase defined");
     }
-    const double rho0 = phases_.front().rho0;
-    for (const Phase& p : phases_) {
-        if (p.rho0 != rho0) {
-            throw Error("fluidProperties: phases '" + phases_.front().name + "' and '" + p.name +
-                        "' have different rho0; density ratios are not supported yet");
+    std::vector<const Phase*> in;
+    if (used.empty()) {
+        for (const Phase& p : phases_) {
+            in.push_back(&p);
+        }
+    } else {
+        for (Index i : used) {
+            in.push_back(&phase(i));
         }
     }
-    return rho0;
+    const Phase& first = *in.front();
+    for (const Phase* p : in) {
+        const bool rho = p->rho0 != first.rho0;
+        if (rho || (viscosityToo && p->nu != first.nu)) {
+            const char* key = rho ? "rho0" : "nu";
+            const double a = rho ? first.rho0 : first.nu, b = rho ? p->rho0 : p->nu;
+            throw Error::at(rho ? p->rho0At : p->nuAt, p->name + "/" + key,
+                            "phases '" + first.name + "' and '" + p->name + "' differ in " + key +
+                                " (" + number(a) + " and " + number(b) +
+                                "); phases of their own density and viscosity are not physics "
+                                "yet, so every particle of a run must share one: expected " +
+                                number(a) + ", found " + number(b));
+        }
+    }
+    return first;
 }
 
-}  // namespace spindrift::solvers
+}  // namespace spindrift

@@ -3,22 +3,25 @@
 #include "core/Dictionary.h"
 #include "core/Types.h"
 
-#include <filesystem>
+#include <span>
 #include <string>
 #include <vector>
 
-namespace spindrift::solvers {
+namespace spindrift {
 
 /// One phase of the fluid: what `constant/fluidProperties` says about it.
 struct Phase {
     std::string name;
-    double rho0 = 1000;  ///< rest density, kg/m^3
-    double nu = 0;       ///< kinematic viscosity, m^2/s
+    double rho0 = 1000;     ///< rest density, kg/m^3
+    double nu = 0;          ///< kinematic viscosity, m^2/s
+    SourceLocation rho0At;  ///< where rho0 and nu were read, for errors that name them
+    SourceLocation nuAt;
 };
 
 /// `constant/fluidProperties`: the fluid's phases, in the order of the values of the
 /// `phase` particle field (0, 1, ...), as OpenFOAM's multiphase transportProperties list
-/// them:
+/// them. This is the one reader of that file: Case::fluidProperties() for every
+/// application.
 ///
 /// ```
 /// phases (water);
@@ -42,22 +45,27 @@ public:
     FluidProperties() = default;
     /// Reads and validates `dict` (the caller reports unused keys).
     explicit FluidProperties(const Dictionary& dict);
-    /// Reads the file; unused keys are an Error.
-    static FluidProperties read(const std::filesystem::path& file);
 
     const std::vector<Phase>& phases() const { return phases_; }
     /// The phase of `phase` field value `i`; an Error naming the value when out of range.
     const Phase& phase(Index i) const;
 
-    /// The rest density shared by all phases, kg/m^3 (multiphase density ratios are not
-    /// supported yet: an Error when the phases differ).
+    /// The one fluid that the phases `used` (values of a `phase` field; all phases when
+    /// empty) make: their common rho0 and nu. Until phases are physics of their own (each
+    /// its density and viscosity), phases that differ in either are an Error naming the
+    /// file, line and key, rather than a run with one phase's values for all.
+    Phase singleFluid(std::span<const Index> used = {}) const;
+    /// The rest density all phases share (sphFoam's particle mass); phases of different
+    /// rho0 are the Error singleFluid() gives.
     double restDensity() const;
 
     /// For tests and programs that build cases in code.
     void addPhase(Phase p) { phases_.push_back(std::move(p)); }
 
 private:
+    Phase common(std::span<const Index> used, bool viscosityToo) const;
+
     std::vector<Phase> phases_;
 };
 
-}  // namespace spindrift::solvers
+}  // namespace spindrift

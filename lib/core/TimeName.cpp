@@ -28,22 +28,6 @@ std::string TimeName::operator()(double t) const {
     return std::string(buffer, n > 0 ? static_cast<std::size_t>(n) : 0);
 }
 
-TimeFormat TimeName::parseFormat(std::string_view word,
-                                 const SourceLocation& where,
-                                 std::string_view key) {
-    if (word == "general") {
-        return TimeFormat::general;
-    }
-    if (word == "fixed") {
-        return TimeFormat::fixed;
-    }
-    if (word == "scientific") {
-        return TimeFormat::scientific;
-    }
-    throw Error::at(where, key,
-                    "expected general, fixed or scientific, found '" + std::string(word) + "'");
-}
-
 std::optional<double> TimeName::parse(std::string_view name) {
     if (name.empty()) {
         return std::nullopt;

@@ -38,12 +38,6 @@ public:
     TimeFormat format() const { return format_; }
     int precision() const { return precision_; }
 
-    /// Reads a controlDict `timeFormat` word; `where`/`key` locate the entry in the message
-    /// (`system/controlDict:21: timeFormat: expected general, fixed or scientific, found 'x'`).
-    static TimeFormat parseFormat(std::string_view word,
-                                  const SourceLocation& where = {},
-                                  std::string_view key = "timeFormat");
-
     /// The time a folder name stands for, when the whole name reads as a finite number
     /// ("0", "0.04", "1e-05", "-1"); empty for "constant", "0.orig", ".0.1.tmp", "1e999".
     static std::optional<double> parse(std::string_view name);

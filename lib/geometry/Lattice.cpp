@@ -11,16 +11,6 @@ Lattice::Lattice(Type type, double spacing, const Vec3d& origin)
     }
 }
 
-Lattice::Type Lattice::parseType(const std::string& name) {
-    if (name == "cubic") {
-        return Type::cubic;
-    }
-    if (name == "hcp") {
-        return Type::hcp;
-    }
-    throw Error("unknown lattice '" + name + "'; valid: cubic, hcp");
-}
-
 const char* Lattice::typeName(Type type) {
     return type == Type::cubic ? "cubic" : "hcp";
 }

@@ -20,8 +20,6 @@ public:
 
     Lattice(Type type, double spacing, const Vec3d& origin);
 
-    /// "cubic" or "hcp" to Type; throws Error for anything else.
-    static Type parseType(const std::string& name);
     static const char* typeName(Type type);
 
     Type type() const { return type_; }

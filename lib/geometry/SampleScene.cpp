@@ -24,8 +24,10 @@ std::string str(const Vec3d& v) {
 }
 
 std::function<Vec3d(const Vec3d&)> readVelocityField(const Dictionary& d) {
-    const std::string type = d.get<std::string>("type");
-    if (type == "solidBodyRotation") {
+    enum class Type { solidBodyRotation, linear };
+    const Type type = d.getChoice<Type>(
+        "type", {{"solidBodyRotation", Type::solidBodyRotation}, {"linear", Type::linear}});
+    if (type == Type::solidBodyRotation) {
         const Vec3d origin = d.get<Vec3d>("origin");
         const Vec3d axis =
             d.getCheck<Vec3d>(
@@ -35,14 +37,10 @@ std::function<Vec3d(const Vec3d&)> readVelocityField(const Dictionary& d) {
         d.reportUnused();
         return [=](const Vec3d& x) { return Vec3d(omega * axis.cross(x - origin)); };
     }
-    if (type == "linear") {
-        const Vec3d origin = d.getOrDefault<Vec3d>("origin", Vec3d::Zero());
-        const Eigen::Matrix3d gradient = d.get<Eigen::Matrix3d>("gradient");
-        d.reportUnused();
-        return [=](const Vec3d& x) { return Vec3d(gradient * (x - origin)); };
-    }
-    throw Error::at(d.location("type"), d.scopedKey("type"),
-                    "unknown '" + type + "'; valid: linear, solidBodyRotation");
+    const Vec3d origin = d.getOrDefault<Vec3d>("origin", Vec3d::Zero());
+    const Eigen::Matrix3d gradient = d.get<Eigen::Matrix3d>("gradient");
+    d.reportUnused();
+    return [=](const Vec3d& x) { return Vec3d(gradient * (x - origin)); };
 }
 
 std::shared_ptr<const OceanWaves> readOcean(const Dictionary& d,
@@ -61,17 +59,11 @@ std::shared_ptr<const OceanWaves> readOcean(const Dictionary& d,
     s.upAxis = up;
     s.upSign = gravity[up] < 0 ? 1.0 : -1.0;
     s.gravity = gravity.norm();
-    const std::string spectrum = d.getOrDefault<std::string>("spectrum", "jonswap");
-    if (spectrum == "jonswap" || spectrum == "JONSWAP") {
-        s.spectrum = OceanSettings::Spectrum::jonswap;
-    } else if (spectrum == "phillips" || spectrum == "Phillips") {
-        s.spectrum = OceanSettings::Spectrum::phillips;
-    } else if (spectrum == "regular") {
-        s.spectrum = OceanSettings::Spectrum::regular;
-    } else {
-        throw Error::at(d.location("spectrum"), d.scopedKey("spectrum"),
-                        "unknown '" + spectrum + "'; valid: jonswap, phillips, regular");
-    }
+    using Spectrum = OceanSettings::Spectrum;
+    s.spectrum = d.getChoiceOrDefault<Spectrum>("spectrum", Spectrum::jonswap,
+                                                {{"jonswap", Spectrum::jonswap},
+                                                 {"phillips", Spectrum::phillips},
+                                                 {"regular", Spectrum::regular}});
     const BoundingBox b = region.bounds();
     const int h1 = (up + 1) % 3, h2 = (up + 2) % 3;
     if (!std::isfinite(b.lo[h1]) || !std::isfinite(b.hi[h1]) || !std::isfinite(b.lo[h2]) ||
@@ -137,41 +129,14 @@ std::shared_ptr<const OceanWaves> readOcean(const Dictionary& d,
 
 }  // namespace
 
-std::vector<PhaseInfo> readPhases(const Dictionary& d) {
-    auto rho = [](const Dictionary& p) {
-        return p.getCheck<double>("rho0", positiveFinite, "a positive density (kg/m^3)");
-    };
-    std::vector<PhaseInfo> phases;
-    if (!d.found("phases")) {
-        phases.push_back({"fluid", rho(d)});
-        return phases;
-    }
-    for (const std::string& name : d.get<std::vector<std::string>>("phases")) {
-        if (!d.isDict(name)) {
-            throw Error::at(d.location("phases"), d.scopedKey(name),
-                            "phase '" + name + "' is listed but has no dictionary");
-        }
-        phases.push_back({name, rho(d.subDict(name))});
-    }
-    if (phases.empty()) {
-        throw Error::at(d.location("phases"), d.scopedKey("phases"),
-                        "expected at least one phase name, found ()");
-    }
-    return phases;
-}
-
 SampleScene::SampleScene(const Dictionary& d,
-                         const Dictionary& fluidProperties,
+                         const FluidProperties& fluidProperties,
                          const Vec3d& gravity,
                          const std::filesystem::path& caseDir) {
     const double s = d.getCheck<double>("particleSpacing", positiveFinite, "a positive length (m)");
-    const std::string latticeName = d.getOrDefault<std::string>("lattice", "cubic");
-    Lattice::Type type;
-    try {
-        type = Lattice::parseType(latticeName);
-    } catch (const Error& e) {
-        throw Error::at(d.location("lattice"), d.scopedKey("lattice"), e.what());
-    }
+    const Lattice::Type type = d.getChoiceOrDefault<Lattice::Type>(
+        "lattice", Lattice::Type::cubic,
+        {{"cubic", Lattice::Type::cubic}, {"hcp", Lattice::Type::hcp}});
     const Dictionary& dom = d.subDict("domain");
     domain_ = BoundingBox(dom.get<Vec3d>("min"), dom.get<Vec3d>("max"));
     if (!(domain_.hi.array() > domain_.lo.array()).all()) {
@@ -201,7 +166,7 @@ SampleScene::SampleScene(const Dictionary& d,
                                                          "a positive length (m)");
     distanceVoxel_ = d.getCheckOrDefault<double>("distanceVoxelSize", s, positiveFinite,
                                                  "a positive length (m)");
-    phases_ = readPhases(fluidProperties);
+    phases_ = fluidProperties.phases();
 
     if (const Dictionary* list = d.findDict("boundaries")) {
         int deepest = layers;

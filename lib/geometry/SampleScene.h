@@ -1,6 +1,7 @@
 #pragma once
 
 #include "core/Dictionary.h"
+#include "core/FluidProperties.h"
 #include "core/Log.h"
 #include "core/Motion.h"
 #include "core/Types.h"
@@ -17,12 +18,6 @@
 #include <vector>
 
 namespace spindrift::geometry {
-
-/// A phase of constant/fluidProperties, as sphSample needs it.
-struct PhaseInfo {
-    std::string name;
-    double rho0 = 1000;  ///< kg/m^3
-};
 
 /// One boundary after sampling: particles in the body frame (the world frame for a static
 /// one), its motion, and its signed distance and surface for the solver and the renderer.
@@ -79,7 +74,7 @@ class SampleScene {
 public:
     /// `gravity` orients oceans (up = -g); `caseDir` resolves mesh files.
     SampleScene(const Dictionary& sampleDict,
-                const Dictionary& fluidProperties,
+                const FluidProperties& fluidProperties,
                 const Vec3d& gravity,
                 const std::filesystem::path& caseDir);
     ~SampleScene();
@@ -88,7 +83,7 @@ public:
     SampleResult sample(Log& log) const;
 
     const Lattice& lattice() const { return lattice_; }
-    const std::vector<PhaseInfo>& phases() const { return phases_; }
+    const std::vector<Phase>& phases() const { return phases_; }
 
 private:
     struct Boundary {
@@ -107,13 +102,9 @@ private:
     double support_ = 0;
     double distanceVoxel_ = 0;
     BoundingBox domain_;
-    std::vector<PhaseInfo> phases_;
+    std::vector<Phase> phases_;
     std::vector<FluidRegion> regions_;
     std::vector<Boundary> boundaries_;
 };
-
-/// Reads constant/fluidProperties as sphSolve does: `phases (a b);` with a dictionary per
-/// phase holding `rho0`, or `rho0` at the top for one phase called `fluid`.
-std::vector<PhaseInfo> readPhases(const Dictionary& fluidProperties);
 
 }  // namespace spindrift::geometry

@@ -91,22 +91,8 @@ unsigned sceneMask(const ViewSettings& v) {
 
 }  // namespace
 
-namespace {
-
-/// constant/g's value, or zero when the case has none.
-Vec3f caseGravity(const Case& run) {
-    if (const Dictionary* g = run.findDict("constant/g")) {
-        if (g->found("value")) {
-            return g->get<Vec3f>("value");
-        }
-    }
-    return Vec3f::Zero();
-}
-
-}  // namespace
-
 CaseRenderer::CaseRenderer(const Case& run, RenderSettings settings)
-    : run_(run), settings_(orientToGravity(std::move(settings), caseGravity(run))) {
+    : run_(run), settings_(orientToGravity(std::move(settings), run.gravity().cast<float>())) {
     const fs::path dir = run_.path("constant/geometry");
     if (settings_.geometry.files.empty()) {
         if (fs::is_directory(dir)) {

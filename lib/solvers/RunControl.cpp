@@ -15,96 +15,14 @@ double tolerance(double t) {
     return 1e-9 * std::max(1.0, std::abs(t));
 }
 
-template <class E>
-E readChoice(const Dictionary& d,
-             const std::string& key,
-             E fallback,
-             const std::vector<std::pair<const char*, E>>& choices) {
-    if (!d.found(key)) {
-        for (const auto& [name, value] : choices) {
-            if (value == fallback) {
-                d.getOrDefault<std::string>(key, name);
-            }
-        }
-        return fallback;
-    }
-    const std::string word = d.get<std::string>(key);
-    std::string valid;
-    for (const auto& [name, value] : choices) {
-        if (word == name) {
-            return value;
-        }
-        valid += (valid.empty() ? "" : ", ") + std::string(name);
-    }
-    throw Error::at(d.location(key), d.scopedKey(key),
-                    "expected one of " + valid + ", found '" + word + "'");
-}
-
 }  // namespace
 
-ControlSettings ControlSettings::read(const Dictionary& d) {
-    using SF = StartFrom;
-    using SA = StopAt;
-    using WC = WriteControl;
-    const auto positive = [](double v) { return v > 0 && std::isfinite(v); };
-    const auto finite = [](double v) { return std::isfinite(v); };
+namespace {
+const std::string controlDictFile = "system/controlDict";
+}  // namespace
 
-    ControlSettings s;
-    if (d.found("application")) {
-        d.get<std::string>("application");
-    }
-    s.startFrom = readChoice<SF>(d, "startFrom", SF::latestTime,
-                                 {{"firstTime", SF::firstTime},
-                                  {"startTime", SF::startTime},
-                                  {"latestTime", SF::latestTime}});
-    s.startTime = d.getCheckOrDefault<double>("startTime", 0.0, finite, "a time");
-    s.stopAt = readChoice<SA>(d, "stopAt", SA::endTime,
-                              {{"endTime", SA::endTime},
-                               {"writeNow", SA::writeNow},
-                               {"noWriteNow", SA::noWriteNow},
-                               {"nextWrite", SA::nextWrite}});
-    s.endTime = d.getCheck<double>("endTime", finite, "a time");
-    s.deltaT = d.getCheck<double>("deltaT", positive, "a positive time");
-    s.writeControl = readChoice<WC>(d, "writeControl", WC::adjustableRunTime,
-                                    {{"timeStep", WC::timeStep},
-                                     {"runTime", WC::runTime},
-                                     {"adjustableRunTime", WC::adjustableRunTime}});
-    if (s.writeControl == WC::timeStep) {
-        s.writeInterval = d.getCheck<double>(
-            "writeInterval", [](double v) { return v >= 1 && v == std::floor(v); },
-            "a whole number of steps");
-    } else {
-        s.writeInterval = d.getCheck<double>("writeInterval", positive, "a positive time");
-    }
-    s.purgeWrite = d.getCheckOrDefault<int>(
-        "purgeWrite", 0, [](int v) { return v >= 0; }, "a count >= 0");
-    const std::string format = d.getOrDefault<std::string>("writeFormat", "binary");
-    if (format != "ascii" && format != "binary") {
-        throw Error::at(d.location("writeFormat"), d.scopedKey("writeFormat"),
-                        "expected ascii or binary, found '" + format + "'");
-    }
-    s.binary = format == "binary";
-    s.writePrecision = d.getCheckOrDefault<int>(
-        "writePrecision", 6, [](int v) { return v >= 1 && v <= 30; }, "1 to 30 digits");
-    TimeFormat tf = TimeFormat::general;
-    if (d.found("timeFormat")) {
-        tf = TimeName::parseFormat(d.get<std::string>("timeFormat"), d.location("timeFormat"),
-                                   d.scopedKey("timeFormat"));
-    } else {
-        d.getOrDefault<std::string>("timeFormat", "general");
-    }
-    const int tp = d.getCheckOrDefault<int>(
-        "timePrecision", 6, [](int v) { return v >= 1 && v <= TimeName::maxPrecision; },
-        "1 to 30 digits");
-    s.timeName = TimeName(tf, tp);
-    s.runTimeModifiable = d.getOrDefault<bool>("runTimeModifiable", true);
-    return s;
-}
-
-RunControl::RunControl(std::filesystem::path controlDict) : file_(std::move(controlDict)) {
-    std::error_code ec;
-    mtime_ = std::filesystem::last_write_time(file_, ec);
-    const Dictionary d = Dictionary::read(file_);
+RunControl::RunControl(const Case& run) : case_(&run) {
+    const Dictionary& d = run.dict(controlDictFile);
     ControlSettings s = ControlSettings::read(d);
     d.reportUnused();
     applySettings(s);
@@ -242,16 +160,10 @@ void RunControl::requestStop(bool write) {
 }
 
 bool RunControl::reReadIfModified() {
-    if (file_.empty() || !settings_.runTimeModifiable) {
+    if (!case_ || !settings_.runTimeModifiable || !case_->refresh(controlDictFile)) {
         return false;
     }
-    std::error_code ec;
-    const auto now = std::filesystem::last_write_time(file_, ec);
-    if (ec || now == mtime_) {
-        return false;
-    }
-    mtime_ = now;
-    const Dictionary d = Dictionary::read(file_);
+    const Dictionary& d = case_->dict(controlDictFile);
     ControlSettings s = ControlSettings::read(d);
     d.reportUnused();
     applySettings(s);

@@ -73,10 +73,8 @@ void Simulation::requestStop() {
     stopFlag = 1;
 }
 
-Simulation::Simulation(std::filesystem::path caseDir,
-                       Log& log,
-                       const models::FluidModelRegistry* models)
-    : case_(std::move(caseDir)), log_(log), control_(case_ / "system" / "controlDict") {
+Simulation::Simulation(Case run, Log& log, const models::FluidModelRegistry* models)
+    : case_(std::move(run)), log_(log), control_(case_) {
     readCase(models);
     logSetup();
 }
@@ -87,39 +85,34 @@ void Simulation::readCase(const models::FluidModelRegistry* models) {
     // Times to start from.
     std::vector<std::string> names;
     std::vector<double> values;
-    for (const Instant& t : listTimeFolders(case_)) {
-        if (std::filesystem::is_directory(case_ / t.name / "fluid")) {
+    for (const Instant& t : case_.times()) {
+        if (std::filesystem::is_directory(case_.setPath(t, "fluid"))) {
             names.push_back(t.name);
             values.push_back(t.value);
         }
     }
     if (names.empty()) {
-        throw Error((case_ / "0" / "fluid").string() +
+        throw Error(case_.path("0/fluid").string() +
                     ": no time folder with fluid particles (run sphSample first)");
     }
     startName_ = control_.selectStartTime(names, values);
     const double folderValue = values[static_cast<std::size_t>(
         std::find(names.begin(), names.end(), startName_) - names.begin())];
-    const StartState start = readStartState(case_ / startName_, folderValue);
+    const StartState start = readStartState(case_.path(startName_), folderValue);
 
     // Constants of the case.
-    const auto particleFile = case_ / "constant" / "particleProperties";
-    const Dictionary particles = Dictionary::read(particleFile);
+    const Dictionary& particles = case_.dict("constant/particleProperties");
     const double spacing = particles.getCheck<double>(
         "particleSpacing", [](double v) { return v > 0 && std::isfinite(v); }, "a spacing > 0 (m)");
     const double volume = particles.getCheckOrDefault<double>(
         "particleVolume", spacing * spacing * spacing,
         [](double v) { return v > 0 && std::isfinite(v); }, "a volume > 0 (m^3)");
 
-    fluidProperties_ = FluidProperties::read(case_ / "constant" / "fluidProperties");
-    const double rho0 = fluidProperties_.restDensity();
+    fluidProperties_ = case_.fluidProperties();
+    const Vec3d g = case_.gravity(&log_);
 
-    const Dictionary gDict = Dictionary::read(case_ / "constant" / "g");
-    const Vec3d g = gDict.get<Vec3d>("value");
-    gDict.markUsed();
-
-    const Dictionary schemes = Dictionary::read(case_ / "system" / "sphSchemes");
-    const Dictionary solution = Dictionary::read(case_ / "system" / "sphSolution");
+    const Dictionary& schemes = case_.dict("system/sphSchemes");
+    const Dictionary& solution = case_.appDict("system/sphSolution");
     const sph::Kernel kernel = sph::makeKernel(schemes, static_cast<Real>(spacing));
     sph::NeighbourSearchSettings searchSettings;
     if (const Dictionary* ns = schemes.findDict("neighbourSearch")) {
@@ -127,14 +120,12 @@ void Simulation::readCase(const models::FluidModelRegistry* models) {
     }
     FluidSettings fs;
     fs.readSchemes(schemes);
-    fs.restDensity = rho0;
-    fs.mass = rho0 * volume;
     fs.spacing = spacing;
     fs.gravity = g;
 
     // The walls: every folder of constant/boundary, merged into one set; `body` numbers
     // them in name order.
-    const auto boundaryDir = case_ / "constant" / "boundary";
+    const auto boundaryDir = case_.path("constant/boundary");
     std::vector<std::filesystem::path> wallDirs;
     if (std::filesystem::is_directory(boundaryDir)) {
         for (const auto& e : std::filesystem::directory_iterator(boundaryDir)) {
@@ -177,24 +168,27 @@ void Simulation::readCase(const models::FluidModelRegistry* models) {
     particles.markUsed();
 
     // The fluid of the start time.
-    sph::ParticleSet fluid =
-        sph::readParticleSet(case_ / startName_ / "fluid", "fluid", sph::ParticleSet::Kind::fluid);
+    sph::ParticleSet fluid = sph::readParticleSet(case_.path(startName_ + "/fluid"), "fluid",
+                                                  sph::ParticleSet::Kind::fluid);
     if (!fluid.has("U")) {
         fluid.addVector("U");
     }
+    // One fluid until phases are physics of their own: the phases the particles carry
+    // must agree in rho0 and nu (an Error naming fluidProperties' key otherwise; it used
+    // to run every particle with the largest nu of all phases).
+    std::vector<Index> phasesUsed;  // a handful at most: a linear search per particle
     if (fluid.has("phase")) {
-        const auto& phase = fluid.label("phase");
-        const Index worst = phase.empty() ? 0 : *std::max_element(phase.begin(), phase.end());
-        fluidProperties_.phase(worst);
-        double nu = 0;
-        for (const Phase& p : fluidProperties_.phases()) {
-            nu = std::max(nu, p.nu);
+        for (const Index p : fluid.label("phase")) {
+            if (std::find(phasesUsed.begin(), phasesUsed.end(), p) == phasesUsed.end()) {
+                phasesUsed.push_back(p);
+            }
         }
-        fs.nu = nu;
-    } else {
-        fs.nu = fluidProperties_.phases().front().nu;
     }
-
+    std::sort(phasesUsed.begin(), phasesUsed.end());  // errors name the later phase's key
+    const Phase one = fluidProperties_.singleFluid(phasesUsed);
+    fs.restDensity = one.rho0;
+    fs.mass = one.rho0 * volume;
+    fs.nu = one.nu;
     system_ = std::make_unique<FluidSystem>(std::move(fluid), std::move(walls), kernel,
                                             searchSettings, fs, std::move(motions));
     if (const Dictionary* list = schemes.findDict("models")) {
@@ -241,7 +235,7 @@ void Simulation::readCase(const models::FluidModelRegistry* models) {
 
 void Simulation::logSetup() {
     const FluidSystem& s = *system_;
-    log_.info("Case     : ", case_.string());
+    log_.info("Case     : ", case_.root().string());
     log_.info("Start    : time ", startName_, " (", format("%.17g", control_.value()), " s), step ",
               control_.index());
     log_.info("Fluid    : ", s.size(), " particles, spacing ", s.spacing(), " m, mass ", s.mass(),
@@ -279,14 +273,14 @@ double Simulation::chooseDeltaT() {
 }
 
 void Simulation::writeTime(const std::string& name) {
-    const ControlSettings& c = control_.settings();
-    FieldWriteOptions options;
-    options.format = c.binary ? FieldFormat::binary : FieldFormat::ascii;
-    options.precision = c.writePrecision;
-    AtomicDirectory dir(case_ / name);
+    FieldWriteOptions options = control_.settings().fieldWriteOptions();
+    TimeWriter dir = case_.writeTime(control_.value(), TimeWriter::Existing::replaceFolder);
+    if (dir.timeName() != name) {
+        throw Error("sphSolve: time " + name + " would be written as '" + dir.timeName() +
+                    "' (controlDict's timeFormat changed under the run?)");
+    }
     options.location = name + "/fluid";
-    std::filesystem::create_directories(dir.path() / "fluid");
-    sph::writeParticleSet(system_->fluid(), dir.path() / "fluid", options);
+    sph::writeParticleSet(system_->fluid(), dir.setPath("fluid"), options);
     if (system_->hasMovingBoundaries()) {
         const sph::ParticleSet& walls = system_->boundary();
         const auto& body = walls.label("body");
@@ -306,8 +300,7 @@ void Simulation::writeTime(const std::string& name) {
                 u.set(i, us[i]);
             }
             options.location = name + "/" + bodyNames_[k];
-            std::filesystem::create_directories(dir.path() / bodyNames_[k]);
-            sph::writeParticleSet(one, dir.path() / bodyNames_[k], options);
+            sph::writeParticleSet(one, dir.setPath(bodyNames_[k]), options);
         }
     }
     Dictionary time;
@@ -316,17 +309,16 @@ void Simulation::writeTime(const std::string& name) {
     time.set("index", control_.index());
     time.set("deltaT", proposedDeltaT_);
     time.set("iterations", timeStep_.lastIterations());
-    std::filesystem::create_directories(dir.path() / "uniform");
-    time.write(dir.path() / "uniform" / "time");
+    time.write(dir.setPath("uniform") / "time");
     dir.commit();
     for (const std::string& old : control_.recordWrite(name)) {
-        removeDirectoryAtomically(case_ / old);
+        removeDirectoryAtomically(case_.path(old));
     }
 }
 
 int Simulation::run() {
     FluidSystem& s = *system_;
-    info_ = std::make_unique<SolverInfo>(case_, startName_);
+    info_ = std::make_unique<SolverInfo>(case_.root(), startName_);
     const double startValue = control_.value();
     const double span = std::max(control_.settings().endTime - startValue, 1e-12);
     // Progress in microseconds of simulated time.

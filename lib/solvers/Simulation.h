@@ -1,8 +1,9 @@
 #pragma once
 
+#include "core/Case.h"
 #include "core/Dictionary.h"
+#include "core/FluidProperties.h"
 #include "core/Log.h"
-#include "solvers/FluidProperties.h"
 #include "solvers/FluidSystem.h"
 #include "solvers/PressureSolver.h"
 #include "solvers/RunControl.h"
@@ -16,7 +17,8 @@
 
 namespace spindrift::solvers {
 
-/// One run of sphSolve on a case directory: reads and validates everything first (controlDict,
+/// One run of sphSolve on a case, read through Case (`-dict FILE` stands for
+/// system/sphSolution): reads and validates everything first (controlDict,
 /// sphSchemes, sphSolution, fluidProperties, g, particleProperties, the walls in
 /// constant/boundary and the fluid of the start time), then advances the fluid in time with
 /// the chosen pressure solver, writing time folders as controlDict says.
@@ -47,10 +49,15 @@ public:
     /// where the `models` entries of system/sphSchemes are looked up (sphSolve passes
     /// lib/models' fluidModels(); without it, a case that lists models is an Error). Throws
     /// Error (file, line, key) on bad input; nothing has been written then.
-    Simulation(std::filesystem::path caseDir,
+    Simulation(Case run, Log& log, const models::FluidModelRegistry* models = nullptr);
+    /// The case at `caseDir`.
+    Simulation(const std::filesystem::path& caseDir,
                Log& log,
-               const models::FluidModelRegistry* models = nullptr);
+               const models::FluidModelRegistry* models = nullptr)
+        : Simulation(Case(caseDir), log, models) {}
     ~Simulation();
+    Simulation(const Simulation&) = delete;  // control_ points into case_
+    Simulation& operator=(const Simulation&) = delete;
 
     /// Runs to the end (or until stopped); returns the exit status (0). Throws Error when
     /// the run blows up.
@@ -75,7 +82,7 @@ private:
     void logSetup();
     double chooseDeltaT();
 
-    std::filesystem::path case_;
+    Case case_;
     Log& log_;
     RunControl control_;
     TimeStepControl timeStep_;

@@ -98,8 +98,7 @@ void WhitewaterSimulation::readInputs() {
     settings_ = FoamSettings::read(foamDict);
     foamDict.reportUnused();
 
-    const Dictionary& g = case_.dict("constant/g");
-    gravity_ = g.get<Vec3d>("value").cast<Real>();
+    gravity_ = case_.gravity(&log_).cast<Real>();
 
     const Dictionary* particles = case_.findDict("constant/particleProperties");
     double volume = 0;
@@ -120,24 +119,9 @@ void WhitewaterSimulation::readInputs() {
         volume = double(spacing_) * spacing_ * spacing_;
     }
 
-    double rho0 = settings_.restDensity;
-    if (rho0 <= 0) {
-        rho0 = 1000;
-        if (const Dictionary* fp = case_.findDict("constant/fluidProperties")) {
-            if (fp->found("rho0")) {
-                rho0 = fp->get<double>("rho0");
-            } else if (fp->found("phases")) {
-                const auto phases = fp->get<std::vector<std::string>>("phases");
-                if (!phases.empty() && fp->isDict(phases.front())) {
-                    rho0 = fp->subDict(phases.front()).get<double>("rho0");
-                }
-            }
-        } else {
-            log_.warning(
-                "no constant/fluidProperties and no restDensity in foamDict; "
-                "assumed 1000 kg/m^3");
-        }
-    }
+    // foamDict's restDensity, else the one fluid of constant/fluidProperties.
+    const double rho0 =
+        settings_.restDensity > 0 ? settings_.restDensity : case_.fluidProperties().restDensity();
     mass_ = static_cast<Real>(rho0 * volume);
 
     std::string kernelType = "cubicSpline";

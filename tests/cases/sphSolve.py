@@ -11,6 +11,7 @@ import os
 import re
 import shutil
 import signal
+import struct
 import subprocess
 import sys
 import tempfile
@@ -176,6 +177,40 @@ def main():
               "a misspelt key is one error line with file:line", p.stderr)
         check(times(case) == ["0"] and not os.path.exists(os.path.join(case, "postProcessing")),
               "nothing is written after bad input")
+        # -dict FILE stands for system/sphSolution: the good copy runs where the case's own
+        # (with the misspelt key) would not.
+        good = os.path.join(tmp, "goodSolution")
+        open(good, "w").write(text.replace("maxDeltaTT", "maxDeltaT"))
+        write_control(case, "0.02")
+        p = subprocess.run([os.path.join(bindir, "sphSolve"), "-case", case, "-dict", good],
+                           capture_output=True, text=True)
+        check(p.returncode == 0 and "0.02" in times(case),
+              "-dict FILE is read instead of system/sphSolution", p.stdout[-800:] + p.stderr)
+
+        # Two phases of different viscosity in one run are refused, naming the key (sphSolve
+        # ran every particle with the larger nu before, without a word).
+        case = os.path.join(tmp, "phases")
+        make_case(case, bindir, source, "0.1")
+        props = os.path.join(case, "constant", "fluidProperties")
+        text = re.sub(r"^phases\s+\(water\);", "phases (water oil);", open(props).read(),
+                      flags=re.M)
+        open(props, "w").write(text + "\noil\n{\n    rho0 1000;\n    nu 1e-4;\n}\n")
+        phase = os.path.join(case, "0", "fluid", "phase")
+        body = open(phase, "rb").read()
+        # The sampled case is one phase; mark its first particle oil (binary label 1).
+        head, _, rest = body.partition(b"(")
+        count = int(head.split()[-1])
+        if b"format      binary" in head or b"format binary" in head:
+            rest = struct.pack("<i", 1) + rest[4:]
+        else:
+            values = rest.split(None, 1)
+            rest = b"1\n" + values[1]
+        open(phase, "wb").write(head + b"(" + rest)
+        p = subprocess.run([os.path.join(bindir, "sphSolve"), "-case", case],
+                           capture_output=True, text=True)
+        check(p.returncode == 1 and re.search(r"fluidProperties:\d+: oil/nu: phases 'water' and "
+                                              r"'oil' differ in nu", p.stderr) is not None
+              and count > 1, "phases of different nu are one error naming the key", p.stderr)
         p = subprocess.run([os.path.join(bindir, "sphSolve"), "-help"], capture_output=True,
                            text=True)
         check(p.returncode == 0 and "-case" in p.stdout, "-help")

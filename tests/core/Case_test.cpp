@@ -85,8 +85,8 @@ TEST(Case, BadWriteFormatNamesTheEntry) {
         FAIL();
     } catch (const Error& e) {
         EXPECT_EQ(std::string(e.what()), (dir / "system" / "controlDict").string() +
-                                             ":9: writeFormat: expected ascii or binary, found "
-                                             "'bin'");
+                                             ":9: writeFormat: unknown 'bin'; valid: ascii, binary "
+                                             "(did you mean 'binary'?)");
     }
 }
 

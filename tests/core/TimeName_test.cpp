@@ -41,19 +41,6 @@ TEST(TimeName, RejectsBadPrecision) {
     EXPECT_THROW(TimeName(TimeFormat::general, TimeName::maxPrecision + 1), Error);
 }
 
-TEST(TimeName, ParseFormatNamesTheEntry) {
-    EXPECT_EQ(TimeName::parseFormat("fixed"), TimeFormat::fixed);
-    EXPECT_EQ(TimeName::parseFormat("scientific"), TimeFormat::scientific);
-    try {
-        TimeName::parseFormat("sci", {"case/system/controlDict", 21});
-        FAIL() << "no error";
-    } catch (const Error& e) {
-        EXPECT_STREQ(e.what(),
-                     "case/system/controlDict:21: timeFormat: expected general, fixed or "
-                     "scientific, found 'sci'");
-    }
-}
-
 TEST(TimeName, ParseAcceptsOnlyWholeFiniteNumbers) {
     EXPECT_EQ(TimeName::parse("0"), 0.0);
     EXPECT_EQ(TimeName::parse("0.04"), 0.04);

@@ -16,6 +16,7 @@
 using namespace spindrift::geometry;
 using spindrift::Dictionary;
 using spindrift::Error;
+using spindrift::FluidProperties;
 using spindrift::Log;
 using spindrift::Vec3d;
 using spindrift::test::TestDir;
@@ -39,7 +40,7 @@ std::string tankCase(const std::string& extra = "", const std::string& fluid = "
 
 SampleResult sample(const std::string& text, const std::filesystem::path& caseDir = ".") {
     const Dictionary d = Dictionary::parse(text, "sampleDict");
-    const Dictionary fp = Dictionary::parse(phasesText, "fluidProperties");
+    const FluidProperties fp(Dictionary::parse(phasesText, "fluidProperties"));
     std::ostringstream out, err;
     Log log("sphSample", out, err);
     SampleScene scene(d, fp, Vec3d(0, -9.81, 0), caseDir);

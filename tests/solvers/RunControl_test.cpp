@@ -128,6 +128,8 @@ TEST(RunControl, BadEntriesAreErrorsWithFileLineAndKey) {
         EXPECT_NE(m.find("controlDict:4"), std::string::npos) << m;
         EXPECT_NE(m.find("stopAt"), std::string::npos) << m;
         EXPECT_NE(m.find("never"), std::string::npos) << m;
+        EXPECT_NE(m.find("valid: endTime, nextWrite, noWriteNow, writeNow"), std::string::npos)
+            << m;
     }
     EXPECT_THROW(settings("endTime 1; deltaT -1; writeInterval 0.1;"), Error);
     EXPECT_THROW(settings("endTime 1; deltaT 1; writeControl timeStep; writeInterval 2.5;"), Error);
@@ -137,9 +139,11 @@ TEST(RunControl, BadEntriesAreErrorsWithFileLineAndKey) {
 
 TEST(RunControl, RereadsAModifiedControlDict) {
     test::TestDir dir;
-    const auto file = dir / "controlDict";
+    std::filesystem::create_directories(dir / "system");
+    const auto file = dir / "system" / "controlDict";
     { std::ofstream(file) << "endTime 1; deltaT 1e-3; writeInterval 0.1;\n"; }
-    RunControl rc(file);
+    const Case run(dir.path());
+    RunControl rc(run);
     rc.start(0, 0);
     EXPECT_FALSE(rc.reReadIfModified());
     { std::ofstream(file) << "endTime 0.5; deltaT 1e-3; writeInterval 0.1; stopAt writeNow;\n"; }
@@ -155,12 +159,14 @@ TEST(RunControl, RereadsAModifiedControlDict) {
 
 TEST(RunControl, ReReadIsOffWhenNotModifiable) {
     test::TestDir dir;
-    const auto file = dir / "controlDict";
+    std::filesystem::create_directories(dir / "system");
+    const auto file = dir / "system" / "controlDict";
     {
         std::ofstream(file)
             << "endTime 1; deltaT 1e-3; writeInterval 0.1; runTimeModifiable false;\n";
     }
-    RunControl rc(file);
+    const Case run(dir.path());
+    RunControl rc(run);
     { std::ofstream(file) << "endTime 2; deltaT 1e-3; writeInterval 0.1;\n"; }
     std::filesystem::last_write_time(
         file, std::filesystem::last_write_time(file) + std::chrono::seconds(2));

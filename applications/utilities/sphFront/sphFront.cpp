@@ -70,17 +70,7 @@ int main(int argc, char* argv[]) {
         }
         const sph::SurgeFront front(direction, origin, radiusSpacings * spacing, minNeighbours);
 
-        const TimeSelector select = TimeSelector::fromArgs(args);
-        const std::vector<Instant> all = run.times();
-        for (double missing : select.unmatched(all)) {
-            log.warning("no time folder matches -time value ", missing);
-        }
-        std::vector<Instant> times;
-        for (const Instant& t : select(all)) {
-            if (fs::is_regular_file(run.setPath(t, set) / "positions")) {
-                times.push_back(t);
-            }
-        }
+        const std::vector<Instant> times = run.selectedTimes(args, log, set);
         if (times.empty()) {
             throw Error(run.path("").string() + ": no selected time folder has " + set +
                         "/positions");

@@ -237,14 +237,9 @@ int main(int argc, char* argv[]) {
         if (args.found("fields")) {
             converter.only = parseFieldList(args.get("fields"));
         }
-        const TimeSelector select = TimeSelector::fromArgs(args);
-        const std::vector<Instant> all = run.times();
-        std::vector<Instant> times = select(all);
+        std::vector<Instant> times = run.selectedTimes(args, log);
         if (args.found("noZero")) {
             std::erase_if(times, [](const Instant& t) { return t.value == 0.0; });
-        }
-        for (double missing : select.unmatched(all)) {
-            log.warning("no time folder matches -time value ", missing);
         }
         const fs::path vtkDir = run.path("VTK");
         std::set<std::string> series;
