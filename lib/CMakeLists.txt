@@ -1,5 +1,7 @@
 # One static library per module, its sources found by glob so that adding a concept is
-# adding a file. `*_test.cpp` files live under tests/, never here.
+# adding a file. `*_test.cpp` files live under tests/, never here. Each module links
+# exactly the modules it includes (tests/cases/moduleLinks.py checks it): models and solvers
+# reach sph through models, surface and render reach core through geometry.
 function(spindrift_module name)
   cmake_parse_arguments(M "" "" "DEPS" ${ARGN})
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${name}/*.cpp)
@@ -18,8 +20,8 @@ spindrift_module(geometry DEPS spindrift_core OpenVDB::openvdb assimp::assimp em
                  PkgConfig::FFTW3 ${FFTW3_THREADS_LIBRARY})
 spindrift_module(sph DEPS spindrift_core)
 spindrift_module(models DEPS spindrift_sph)
-spindrift_module(solvers DEPS spindrift_sph SuiteSparse::SuiteSparse)
-spindrift_module(surface DEPS spindrift_sph spindrift_geometry OpenVDB::openvdb)
+spindrift_module(solvers DEPS spindrift_models SuiteSparse::SuiteSparse)
+spindrift_module(surface DEPS spindrift_geometry OpenVDB::openvdb)
 spindrift_module(whitewater DEPS spindrift_sph)
 spindrift_module(render DEPS spindrift_geometry embree OpenVDB::openvdb PNG::PNG
                  PkgConfig::OPENEXR)

@@ -103,15 +103,23 @@ if(TARGET sphSample AND TARGET sphSolve AND TARGET sphSurface AND TARGET sphFoam
   set_tests_properties(waveTank PROPERTIES TIMEOUT 180 LABELS tutorial)
 endif()
 
-# The damBreak tutorial cut to 0.16 s, sample to sphToVTK, and every .pvd series it writes
-# opened with ParaView's PVDReader: every point and array at every time against the case's
-# field files and meshes (issue 14: the series must open whatever libexpat1 the machine
-# has); skipped (77) without pvpython.
+# The damBreak tutorial's Allrun (make demo) cut to 0.16 s in a copy, sample to rendered
+# PNGs and VTK/, and every .pvd series it writes opened with ParaView's PVDReader: every
+# point and array at every time against the case's field files and meshes (issue 14: the
+# series must open whatever libexpat1 the machine has); skipped (77) without pvpython.
 if(TARGET sphSample AND TARGET sphSolve AND TARGET sphSurface AND TARGET sphFoam
-   AND TARGET sphToVTK AND TARGET sphDictionary AND SPINDRIFT_PYTHON3)
+   AND TARGET sphRender AND TARGET sphToVTK AND TARGET sphDictionary AND SPINDRIFT_PYTHON3)
   add_test(NAME damBreakParaView
            COMMAND ${SPINDRIFT_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/damBreakParaView.py
                    ${CMAKE_BINARY_DIR}/bin ${CMAKE_SOURCE_DIR})
   set_tests_properties(damBreakParaView PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300
                        LABELS "interop;tutorial")
+endif()
+
+# lib/CMakeLists.txt's module links against lib/'s includes: everything used is linked,
+# nothing linked is unused.
+if(SPINDRIFT_PYTHON3)
+  add_test(NAME moduleLinks COMMAND ${SPINDRIFT_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/moduleLinks.py
+                                    ${CMAKE_SOURCE_DIR})
+  set_tests_properties(moduleLinks PROPERTIES TIMEOUT 30)
 endif()
