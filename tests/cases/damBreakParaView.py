@@ -3,9 +3,10 @@
 
 Issue 14: Debian's security updates of libexpat1 (2.5.0-1+deb12u2 and later) make
 ParaView 5.11's XML readers fail on raw appended data, so a series that opened before the
-update showed 0 points after it. This test runs the tutorial itself, in a temporary copy
-cut to 0.16 s (four written times after 0, whitewater in the last two), through sphSample,
-sphSolve, sphSurface, sphFoam and sphToVTK, then opens every .pvd that sphToVTK wrote with
+update showed 0 points after it. This test runs the tutorial's own Allrun (make demo's
+script) in a temporary copy, cut to 0.16 s (four written times after 0, whitewater in the
+last two): sphSample, sphSolve, sphSurface, sphFoam, sphRender (every frame a PNG) and
+sphToVTK. Then it opens every .pvd that sphToVTK wrote with
 ParaView's PVDReader in pvpython and checks, at every time step, every point and every
 array against the field files and PLY meshes they were made from; then the walls' .vtp and
 every legacy .vtk likewise. It prints the paraview and libexpat1 versions it ran against.
@@ -176,19 +177,31 @@ def main():
         case = os.path.join(work, "damBreak")
         shutil.copytree(os.path.join(source, "tutorials", "damBreak"), case,
                         ignore=shutil.ignore_patterns("log.*", "postProcessing", "VTK", "[0-9]*"))
+        # As a user runs it after `source etc/bashrc`, in a copy outside the tree: the
+        # tutorial's own Allrun (make demo's script), sample to rendered frames and VTK/.
         env = dict(os.environ, PATH=bindir + os.pathsep + os.environ.get("PATH", ""),
-                   SPINDRIFT_THREADS="1")
+                   SPINDRIFT_DIR=source, SPINDRIFT_THREADS="1")
         subprocess.run([os.path.join(bindir, "sphDictionary"), "-noBanner", "-set",
                         "endTime=" + END_TIME, "system/controlDict"], cwd=case, check=True,
                        capture_output=True)
-        for app in ["sphSample", "sphSolve", "sphSurface", "sphFoam", "sphToVTK"]:
-            p = subprocess.run([os.path.join(bindir, app), "-case", case], env=env,
-                               capture_output=True, text=True)
-            check(p.returncode == 0, app + " exits 0", p.stdout + p.stderr)
-            if p.returncode != 0:
-                return
-            if app == "sphToVTK":
-                log = p.stdout
+        p = subprocess.run(["bash", "Allrun"], cwd=case, env=env, capture_output=True,
+                           text=True)
+        check(p.returncode == 0, "the tutorial's Allrun exits 0 in a copy outside the tree",
+              p.stdout + p.stderr)
+        if p.returncode != 0:
+            return
+        for app in ["sphSample", "sphSolve", "sphSurface", "sphFoam", "sphRender", "sphToVTK"]:
+            check(os.path.isfile(os.path.join(case, "log." + app)), "log." + app + " written")
+        frames = os.path.join(case, "postProcessing", "sphRender")
+        pngs = sorted(os.path.join(r, f) for r, _, fs in os.walk(frames) for f in fs
+                      if f.endswith(".png"))
+        written = [d for d in os.listdir(case) if re.fullmatch(r"[0-9.e+-]+", d)]
+        good = [f for f in pngs if open(f, "rb").read(8) == b"\x89PNG\r\n\x1a\n"
+                and os.path.getsize(f) > 10000]
+        check(len(written) == 5 and len(pngs) == 2 * len(written) and good == pngs,
+              "sphRender drew both views of all %d times (%d PNG files)" % (len(written),
+                                                                           len(pngs)))
+        log = open(os.path.join(case, "log.sphToVTK")).read()
         # sphToVTK's log: "<set>: N particles, fields (...) -> VTK/<stem>.{vtp,vtk}" under
         # each "Time = t" (or "constant"), and meshes "<file>.ply: ... -> VTK/<stem>...".
         sources = {}
