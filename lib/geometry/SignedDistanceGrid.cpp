@@ -1,9 +1,8 @@
 #include "geometry/SignedDistanceGrid.h"
 
-#include "core/AtomicFile.h"
 #include "core/Error.h"
 #include "core/Parallel.h"
-#include "geometry/OpenVdbGrid.h"
+#include "geometry/OpenVdb.h"
 #include "geometry/Shape.h"
 
 #include <openvdb/openvdb.h>
@@ -24,11 +23,6 @@ struct SignedDistanceGrid::Impl {
 };
 
 namespace {
-
-void initialiseOpenvdb() {
-    static std::once_flag once;
-    std::call_once(once, [] { openvdb::initialize(); });
-}
 
 using ConstAccessor = openvdb::tree::ValueAccessor<const openvdb::FloatTree, false>;
 
@@ -70,7 +64,7 @@ SignedDistanceGrid SignedDistanceGrid::fromMesh(const TriangleMesh& mesh,
                                                 double voxelSize,
                                                 double exteriorWidth,
                                                 double interiorWidth) {
-    initialiseOpenvdb();
+    vdb::initialize();
     if (!(voxelSize > 0)) {
         throw Error("signed distance: voxel size must be positive, found " +
                     std::to_string(voxelSize));
@@ -92,7 +86,7 @@ SignedDistanceGrid SignedDistanceGrid::fromShape(const Shape& shape,
                                                  double voxelSize,
                                                  double halfWidth,
                                                  const BoundingBox& region) {
-    initialiseOpenvdb();
+    vdb::initialize();
     if (!(voxelSize > 0) || !(halfWidth > 0)) {
         throw Error("signed distance: voxel size and band width must be positive");
     }
@@ -161,7 +155,7 @@ SignedDistanceGrid SignedDistanceGrid::fromShape(const Shape& shape,
 
 SignedDistanceGrid SignedDistanceGrid::read(const std::filesystem::path& file,
                                             const std::string& gridName) {
-    initialiseOpenvdb();
+    vdb::initialize();
     try {
         openvdb::io::File in(file.string());
         in.open();
@@ -270,15 +264,7 @@ void SignedDistanceGrid::write(const std::filesystem::path& file,
     copy->setName(gridName);
     copy->setGridClass(openvdb::GRID_LEVEL_SET);
     copy->insertMeta("creator", openvdb::StringMetadata("Spindrift"));
-    AtomicFile atomic(file);
-    try {
-        openvdb::io::File out(atomic.path().string());
-        out.write({copy});
-        out.close();
-    } catch (const openvdb::Exception& e) {
-        throw Error::at({file.string(), 0}, "", std::string("cannot write grid: ") + e.what());
-    }
-    atomic.commit();
+    vdb::writeGrids(file, {copy});
 }
 
 openvdb::FloatGrid::ConstPtr openvdbGrid(const SignedDistanceGrid& grid) {
@@ -289,7 +275,7 @@ openvdb::FloatGrid::ConstPtr openvdbGrid(const SignedDistanceGrid& grid) {
 }
 
 SignedDistanceGrid fromOpenvdb(openvdb::FloatGrid::Ptr grid) {
-    initialiseOpenvdb();
+    vdb::initialize();
     auto impl = std::make_shared<SignedDistanceGrid::Impl>();
     impl->exteriorWidth = impl->interiorWidth = grid->background();
     impl->grid = std::move(grid);

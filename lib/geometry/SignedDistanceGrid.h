@@ -17,7 +17,7 @@ class Shape;
 /// class GRID_LEVEL_SET): negative inside, exact to interpolation error within the band,
 /// +/- the band width (with the right sign) beyond it. The one place Spindrift keeps its
 /// OpenVDB includes for distances (they cost ~20 s per translation unit); code that needs
-/// the grid itself (the renderer) includes geometry/OpenVdbGrid.h.
+/// the grid itself (the renderer) includes geometry/OpenVdb.h.
 ///
 /// Meshes are converted with OpenVDB's meshToVolume (Alden; OpenVDB 10 tools/MeshToVolume.h):
 /// it voxelises the triangles, sweeps the exterior sign in from the grid's faces along

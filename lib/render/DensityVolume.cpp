@@ -3,8 +3,8 @@
 #include "core/Error.h"
 #include "core/Parallel.h"
 #include "core/Stopwatch.h"
+#include "geometry/OpenVdb.h"
 #include "render/Environment.h"
-#include "render/VdbGridFile.h"
 
 #include <openvdb/tools/Interpolation.h>
 #include <openvdb/tools/RayIntersector.h>
@@ -204,7 +204,10 @@ std::unique_ptr<DensityVolume> DensityVolume::fromDense(const Vec3f& origin,
 }
 
 void DensityVolume::write(const std::filesystem::path& file, const std::string& gridName) const {
-    vdb::writeGrid(impl_->grid, file, gridName);
+    // A shallow copy renames without touching the grid the renderer holds.
+    openvdb::GridBase::Ptr named = impl_->grid->copyGrid();
+    named->setName(gridName);
+    vdb::writeGrids(file, {named});
 }
 
 geometry::BoundingBox DensityVolume::bounds() const {

@@ -1,7 +1,7 @@
 #include "render/LevelSetSurface.h"
 
 #include "core/Error.h"
-#include "render/VdbGridFile.h"
+#include "geometry/OpenVdb.h"
 
 #include <openvdb/tools/Interpolation.h>
 #include <openvdb/tools/RayIntersector.h>
@@ -89,7 +89,10 @@ std::unique_ptr<LevelSetSurface> LevelSetSurface::fromDense(const Vec3f& origin,
 }
 
 void LevelSetSurface::write(const std::filesystem::path& file, const std::string& gridName) const {
-    vdb::writeGrid(impl_->grid, file, gridName);
+    // A shallow copy renames without touching the grid the renderer holds.
+    openvdb::GridBase::Ptr named = impl_->grid->copyGrid();
+    named->setName(gridName);
+    vdb::writeGrids(file, {named});
 }
 
 geometry::BoundingBox LevelSetSurface::bounds() const {

@@ -1,7 +1,7 @@
 #include "surface/VdbWriter.h"
 
-#include "core/AtomicFile.h"
 #include "core/Error.h"
+#include "geometry/OpenVdb.h"
 
 #include <openvdb/io/File.h>
 #include <openvdb/openvdb.h>
@@ -30,7 +30,7 @@ void VdbWriter::write(const std::filesystem::path& file,
                       const NarrowBandGrid& band,
                       const VdbMetadata& metadata,
                       double bandWidthVoxels) {
-    openvdb::initialize();
+    vdb::initialize();
     const double c = band.cellSize();
     const int K = band.blockCells();
     const int n = K + 1;
@@ -137,16 +137,7 @@ void VdbWriter::write(const std::filesystem::path& file,
     addMetadata(fileMeta, metadata);
     fileMeta.insertMeta("creator", openvdb::StringMetadata("Spindrift sphSurface"));
 
-    AtomicFile atomic(file);
-    try {
-        openvdb::GridPtrVec grids{surface, density};
-        openvdb::io::File out(atomic.path().string());
-        out.write(grids, fileMeta);
-        out.close();
-    } catch (const std::exception& e) {
-        throw Error(file.string() + ": cannot write: " + e.what());
-    }
-    atomic.commit();
+    vdb::writeGrids(file, {surface, density}, fileMeta);
 }
 
 }  // namespace spindrift::surface

@@ -1,35 +1,26 @@
-#pragma once
-
-// Internal to lib/render: included only by DensityVolume.cpp and LevelSetSurface.cpp, the two
-// translation units that pay OpenVDB's compile time.
+#include "geometry/OpenVdb.h"
 
 #include "core/AtomicFile.h"
 #include "core/Error.h"
-#include "geometry/BoundingBox.h"
-
-#include <openvdb/openvdb.h>
 
 #include <algorithm>
-#include <filesystem>
 #include <mutex>
-#include <string>
 #include <vector>
 
-namespace spindrift::render::vdb {
+namespace spindrift::vdb {
 
-/// openvdb::initialize(), once per process.
-inline void initialize() {
+namespace fs = std::filesystem;
+
+void initialize() {
     static std::once_flag once;
     std::call_once(once, [] { openvdb::initialize(); });
 }
 
-/// Reads FloatGrid `name` from `file`. `hint` says what writes the file ("run sphSurface"),
-/// for the error when it is missing. Throws spindrift::Error naming the file and the grid.
-inline openvdb::FloatGrid::Ptr readFloatGrid(const std::filesystem::path& file,
-                                             const std::string& name,
-                                             const std::string& hint) {
+openvdb::FloatGrid::Ptr readFloatGrid(const fs::path& file,
+                                      const std::string& name,
+                                      const std::string& hint) {
     initialize();
-    if (!std::filesystem::exists(file)) {
+    if (!fs::exists(file)) {
         throw Error(file.string() + ": no such file" + (hint.empty() ? "" : " (" + hint + ")"));
     }
     openvdb::GridBase::Ptr base;
@@ -65,13 +56,7 @@ inline openvdb::FloatGrid::Ptr readFloatGrid(const std::filesystem::path& file,
     return grid;
 }
 
-/// The file that holds grid `name`: `path` itself when it is a file; for a folder,
-/// `<folder>/<name>.vdb` when it exists, else the first `*.vdb` in it (by name) that has the
-/// grid. Throws spindrift::Error naming the folder, the grid and `hint` when none has it.
-inline std::filesystem::path findGridFile(const std::filesystem::path& path,
-                                          const std::string& name,
-                                          const std::string& hint) {
-    namespace fs = std::filesystem;
+fs::path findGridFile(const fs::path& path, const std::string& name, const std::string& hint) {
     if (!fs::is_directory(path)) {
         return path;
     }
@@ -104,30 +89,26 @@ inline std::filesystem::path findGridFile(const std::filesystem::path& path,
                 (hint.empty() ? "" : " (" + hint + ")"));
 }
 
-/// Writes `grid` as `name` to `file` through a temporary file and a rename.
-inline void writeGrid(const openvdb::GridBase::Ptr& grid,
-                      const std::filesystem::path& file,
-                      const std::string& name) {
+void writeGrids(const fs::path& file,
+                const openvdb::GridPtrVec& grids,
+                const openvdb::MetaMap& fileMetadata) {
     initialize();
     AtomicFile atomic(file, AtomicFile::Folder::create);
-    grid->setName(name);
     try {
-        openvdb::io::File f(atomic.path().string());
-        f.write({grid});
-        f.close();
-    } catch (const openvdb::Exception& e) {
+        openvdb::io::File out(atomic.path().string());
+        out.write(grids, fileMetadata);
+        out.close();
+    } catch (const std::exception& e) {
         throw Error(file.string() + ": cannot write OpenVDB file: " + e.what());
     }
     atomic.commit();
 }
 
-/// The world box covered by the active voxels of `grid`, each voxel a cube around its
-/// centre (hence the half voxel on both sides).
-inline geometry::BoundingBox activeWorldBounds(const openvdb::FloatGrid& grid) {
+geometry::BoundingBox activeWorldBounds(const openvdb::FloatGrid& grid) {
     const openvdb::CoordBBox b = grid.evalActiveVoxelBoundingBox();
     const auto lo = grid.indexToWorld(b.min().asVec3d() - openvdb::Vec3d(0.5));
     const auto hi = grid.indexToWorld(b.max().asVec3d() + openvdb::Vec3d(0.5));
     return {Vec3d(lo.x(), lo.y(), lo.z()), Vec3d(hi.x(), hi.y(), hi.z())};
 }
 
-}  // namespace spindrift::render::vdb
+}  // namespace spindrift::vdb
