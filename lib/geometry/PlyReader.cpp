@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
+#include <fstream>
 #include <memory>
 #include <optional>
 #include <sstream>
@@ -33,14 +34,9 @@ struct FileCloser {
 };
 using FilePtr = std::unique_ptr<std::FILE, FileCloser>;
 
-/// What the direct reader needs from a header it accepts.
-struct Layout {
-    std::size_t vertexCount = 0;
-    std::size_t faceCount = 0;
-    std::vector<std::string> vertexProperties;  ///< float scalars, in file order
-    bool faceFirst = false;                     ///< the face element precedes the vertices
-    long dataOffset = 0;                        ///< bytes of header
-};
+[[noreturn]] void fail(const fs::path& file, const std::string& what) {
+    throw Error::at({file.string(), 0}, "", "cannot read PLY: " + what);
+}
 
 std::string trim(const std::string& s) {
     const auto b = s.find_first_not_of(" \t\r\n");
@@ -48,98 +44,144 @@ std::string trim(const std::string& s) {
     return b == std::string::npos ? std::string() : s.substr(b, e - b + 1);
 }
 
-/// Parses the header of `f`; the reason it is not for the direct reader when it is not.
-std::optional<Layout> parseHeader(std::FILE* f, std::string& whyNot) {
-    char buffer[4096];
-    if (!std::fgets(buffer, sizeof buffer, f) || trim(buffer) != "ply") {
-        whyNot = "not a PLY file (first line is not 'ply')";
-        return std::nullopt;
+bool isStandard(const std::string& n) {
+    return n == "x" || n == "y" || n == "z" || n == "nx" || n == "ny" || n == "nz";
+}
+
+/// A PLY header as written: the one parse both readers start from.
+struct PlyHeader {
+    struct Property {
+        std::string name;
+        std::string type;       ///< scalar type, or the item type of a list
+        std::string countType;  ///< empty unless a list
+    };
+    struct Element {
+        std::string name;
+        std::size_t count = 0;
+        std::vector<Property> properties;
+    };
+    std::string format;
+    std::vector<Element> elements;
+    std::streamoff dataOffset = 0;  ///< bytes of header
+
+    /// Whether the vertex element has scalar properties beyond position and normal.
+    bool hasVertexAttributes() const {
+        for (const Element& e : elements) {
+            if (e.name == "vertex") {
+                for (const Property& p : e.properties) {
+                    if (!isStandard(p.name) && p.countType.empty()) {
+                        return true;
+                    }
+                }
+            }
+        }
+        return false;
     }
-    Layout layout;
-    enum class Current { none, vertex, face, other } current = Current::none;
-    bool sawVertex = false;
-    bool sawFace = false;
-    bool faceList = false;
-    while (std::fgets(buffer, sizeof buffer, f)) {
-        std::istringstream words(trim(buffer));
+};
+
+/// Parses the header of `file`. Throws spindrift::Error naming the file when it is not a
+/// PLY header.
+PlyHeader parseHeader(const fs::path& file) {
+    std::ifstream in(file, std::ios::binary);
+    if (!in) {
+        fail(file, "no such file or not readable");
+    }
+    std::string line;
+    std::getline(in, line);
+    if (trim(line) != "ply") {
+        fail(file, "not a PLY file (first line is not 'ply')");
+    }
+    PlyHeader h;
+    while (std::getline(in, line)) {
+        std::istringstream words(trim(line));
         std::string key;
         words >> key;
         if (key == "format") {
-            std::string format;
-            words >> format;
-            if (format != "binary_little_endian") {
-                whyNot = "format '" + format + "' (the direct reader takes binary_little_endian)";
-                return std::nullopt;
-            }
+            words >> h.format;
         } else if (key == "element") {
-            std::string name;
-            std::size_t count = 0;
-            words >> name >> count;
-            if (name == "vertex") {
-                current = Current::vertex;
-                layout.vertexCount = count;
-                sawVertex = true;
-            } else if (name == "face") {
-                current = Current::face;
-                layout.faceCount = count;
-                layout.faceFirst = !sawVertex;
-                sawFace = true;
-            } else if (count > 0) {
-                whyNot = "element '" + name + "'";
-                return std::nullopt;
-            } else {
-                current = Current::other;
-            }
+            PlyHeader::Element e;
+            words >> e.name >> e.count;
+            h.elements.push_back(e);
         } else if (key == "property") {
-            std::string type;
-            words >> type;
-            if (current == Current::vertex) {
-                std::string name;
-                words >> name;
-                if (type != "float" && type != "float32") {
-                    whyNot = "vertex property '" + name + "' of type " + type;
-                    return std::nullopt;
-                }
-                layout.vertexProperties.push_back(name);
-            } else if (current == Current::face) {
-                std::string countType, indexType, name;
-                words >> countType >> indexType >> name;
-                const bool indices = name == "vertex_indices" || name == "vertex_index";
-                if (type != "list" || faceList || !indices ||
-                    (countType != "uchar" && countType != "uint8") ||
-                    (indexType != "int" && indexType != "int32" && indexType != "uint" &&
-                     indexType != "uint32")) {
-                    whyNot = "face property other than one 'list uchar int vertex_indices'";
-                    return std::nullopt;
-                }
-                faceList = true;
-            } else if (current == Current::none) {
-                whyNot = "property before any element";
-                return std::nullopt;
+            if (h.elements.empty()) {
+                fail(file, "property before any element");
             }
+            PlyHeader::Property p;
+            words >> p.type;
+            if (p.type == "list") {
+                words >> p.countType >> p.type;
+            }
+            words >> p.name;
+            h.elements.back().properties.push_back(p);
         } else if (key == "end_header") {
-            const auto has = [&](const char* n) {
-                return std::find(layout.vertexProperties.begin(), layout.vertexProperties.end(),
-                                 n) != layout.vertexProperties.end();
-            };
-            if (!sawVertex || !has("x") || !has("y") || !has("z")) {
-                whyNot = "no vertex element with x, y, z";
-                return std::nullopt;
-            }
-            if (!sawFace || !faceList) {
-                whyNot = "no face element with vertex_indices";
-                return std::nullopt;
-            }
-            layout.dataOffset = std::ftell(f);
-            return layout;
+            h.dataOffset = in.tellg();
+            return h;
         }
     }
-    whyNot = "no end_header";
-    return std::nullopt;
+    fail(file, "no end_header");
 }
 
-[[noreturn]] void fail(const fs::path& file, const std::string& what) {
-    throw Error::at({file.string(), 0}, "", "cannot read PLY: " + what);
+/// What the direct reader needs from a header it accepts.
+struct Layout {
+    std::size_t vertexCount = 0;
+    std::size_t faceCount = 0;
+    std::vector<std::string> vertexProperties;  ///< float scalars, in file order
+    bool faceFirst = false;                     ///< the face element precedes the vertices
+    std::streamoff dataOffset = 0;              ///< bytes of header
+};
+
+/// The layout of `h` for the direct reader, or the reason it is not one.
+std::optional<Layout> directLayout(const PlyHeader& h, std::string& whyNot) {
+    if (h.format != "binary_little_endian") {
+        whyNot = "format '" + h.format + "' (the direct reader takes binary_little_endian)";
+        return std::nullopt;
+    }
+    Layout layout;
+    layout.dataOffset = h.dataOffset;
+    bool sawVertex = false;
+    bool sawFace = false;
+    for (const PlyHeader::Element& e : h.elements) {
+        if (e.name == "vertex") {
+            sawVertex = true;
+            layout.vertexCount = e.count;
+            for (const PlyHeader::Property& p : e.properties) {
+                if (!p.countType.empty() || (p.type != "float" && p.type != "float32")) {
+                    whyNot = "vertex property '" + p.name + "' of type " + p.type;
+                    return std::nullopt;
+                }
+                layout.vertexProperties.push_back(p.name);
+            }
+        } else if (e.name == "face") {
+            sawFace = true;
+            layout.faceCount = e.count;
+            layout.faceFirst = !sawVertex;
+            const auto& ps = e.properties;
+            const bool indices =
+                ps.size() == 1 && (ps[0].name == "vertex_indices" || ps[0].name == "vertex_index");
+            if (!indices || (ps[0].countType != "uchar" && ps[0].countType != "uint8") ||
+                (ps[0].type != "int" && ps[0].type != "int32" && ps[0].type != "uint" &&
+                 ps[0].type != "uint32")) {
+                whyNot = "face property other than one 'list uchar int vertex_indices'";
+                return std::nullopt;
+            }
+        } else if (e.count > 0) {
+            whyNot = "element '" + e.name + "'";
+            return std::nullopt;
+        }
+    }
+    const auto has = [&](const char* n) {
+        return std::find(layout.vertexProperties.begin(), layout.vertexProperties.end(), n) !=
+               layout.vertexProperties.end();
+    };
+    if (!sawVertex || !has("x") || !has("y") || !has("z")) {
+        whyNot = "no vertex element with x, y, z";
+        return std::nullopt;
+    }
+    if (!sawFace) {
+        whyNot = "no face element with vertex_indices";
+        return std::nullopt;
+    }
+    return layout;
 }
 
 /// Unpacks the vertex block (#V x #properties floats) into `mesh`.
@@ -231,12 +273,196 @@ std::size_t unpackFaces(const Layout& layout,
     return at;
 }
 
+/// The reader for every other PLY, ascii and binary of either byte order, any scalar types,
+/// attributes kept (assimp drops them): one value at a time.
+class GeneralReader {
+public:
+    GeneralReader(const fs::path& file, const PlyHeader& header)
+        : file_(file)
+        , in_(file, std::ios::binary)
+        , format_(header.format)
+        , elements_(header.elements) {
+        if (!in_ || !in_.seekg(header.dataOffset)) {
+            fail("cannot open file");
+        }
+    }
+
+    TriangleMesh read() {
+        if (format_ != "ascii" && format_ != "binary_little_endian" &&
+            format_ != "binary_big_endian") {
+            fail("unknown PLY format '" + format_ + "'");
+        }
+        TriangleMesh mesh;
+        for (const PlyHeader::Element& e : elements_) {
+            if (e.name == "vertex") {
+                readVertices(e, mesh);
+            } else if (e.name == "face") {
+                readFaces(e, mesh);
+            } else {
+                for (std::size_t i = 0; i < e.count; ++i) {
+                    for (const PlyHeader::Property& p : e.properties) {
+                        skip(p);
+                    }
+                }
+            }
+        }
+        return mesh;
+    }
+
+private:
+    [[noreturn]] void fail(const std::string& what) const { geometry::fail(file_, what); }
+
+    static std::size_t sizeOf(const std::string& t) {
+        if (t == "char" || t == "uchar" || t == "int8" || t == "uint8")
+            return 1;
+        if (t == "short" || t == "ushort" || t == "int16" || t == "uint16")
+            return 2;
+        if (t == "int" || t == "uint" || t == "int32" || t == "uint32" || t == "float" ||
+            t == "float32")
+            return 4;
+        if (t == "double" || t == "float64")
+            return 8;
+        return 0;
+    }
+
+    double value(const std::string& type) {
+        if (format_ == "ascii") {
+            double v = 0;
+            if (!(in_ >> v)) {
+                fail("truncated data");
+            }
+            return v;
+        }
+        const std::size_t n = sizeOf(type);
+        if (n == 0) {
+            fail("unknown property type '" + type + "'");
+        }
+        unsigned char b[8];
+        if (!in_.read(reinterpret_cast<char*>(b), static_cast<std::streamsize>(n))) {
+            fail("truncated data");
+        }
+        const bool swap =
+            (format_ == "binary_big_endian") == (std::endian::native == std::endian::little);
+        if (swap) {
+            std::reverse(b, b + n);
+        }
+        auto as = [&b]<class T>(T) {
+            T v;
+            std::memcpy(&v, b, sizeof(T));
+            return static_cast<double>(v);
+        };
+        if (type == "char" || type == "int8")
+            return as(std::int8_t{});
+        if (type == "uchar" || type == "uint8")
+            return as(std::uint8_t{});
+        if (type == "short" || type == "int16")
+            return as(std::int16_t{});
+        if (type == "ushort" || type == "uint16")
+            return as(std::uint16_t{});
+        if (type == "int" || type == "int32")
+            return as(std::int32_t{});
+        if (type == "uint" || type == "uint32")
+            return as(std::uint32_t{});
+        if (type == "float" || type == "float32")
+            return as(float{});
+        return as(double{});
+    }
+
+    void skip(const PlyHeader::Property& p) {
+        if (p.countType.empty()) {
+            value(p.type);
+            return;
+        }
+        const auto n = static_cast<std::size_t>(value(p.countType));
+        for (std::size_t k = 0; k < n; ++k) {
+            value(p.type);
+        }
+    }
+
+    void readVertices(const PlyHeader::Element& e, TriangleMesh& mesh) {
+        mesh.vertices.resize(e.count, Vec3f::Zero());
+        bool hasNormals = false;
+        for (const PlyHeader::Property& p : e.properties) {
+            if (p.name == "nx") {
+                hasNormals = true;
+            } else if (!isStandard(p.name) && p.countType.empty()) {
+                mesh.attributes[p.name].resize(e.count);
+            }
+        }
+        if (hasNormals) {
+            mesh.normals.resize(e.count, Vec3f::Zero());
+        }
+        for (std::size_t i = 0; i < e.count; ++i) {
+            for (const PlyHeader::Property& p : e.properties) {
+                if (!p.countType.empty()) {
+                    skip(p);
+                    continue;
+                }
+                const auto v = static_cast<float>(value(p.type));
+                if (p.name == "x")
+                    mesh.vertices[i].x() = v;
+                else if (p.name == "y")
+                    mesh.vertices[i].y() = v;
+                else if (p.name == "z")
+                    mesh.vertices[i].z() = v;
+                else if (p.name == "nx")
+                    mesh.normals[i].x() = v;
+                else if (p.name == "ny")
+                    mesh.normals[i].y() = v;
+                else if (p.name == "nz")
+                    mesh.normals[i].z() = v;
+                else
+                    mesh.attributes[p.name][i] = v;
+            }
+        }
+    }
+
+    void readFaces(const PlyHeader::Element& e, TriangleMesh& mesh) {
+        std::vector<int> poly;
+        for (std::size_t i = 0; i < e.count; ++i) {
+            for (const PlyHeader::Property& p : e.properties) {
+                if (p.countType.empty() ||
+                    (p.name != "vertex_indices" && p.name != "vertex_index")) {
+                    skip(p);
+                    continue;
+                }
+                const auto n = static_cast<std::size_t>(value(p.countType));
+                poly.resize(n);
+                for (std::size_t k = 0; k < n; ++k) {
+                    poly[k] = static_cast<int>(value(p.type));
+                }
+                // Fan triangulation: PLY polygons are convex in practice (quads from meshers).
+                for (std::size_t k = 2; k < n; ++k) {
+                    mesh.triangles.push_back({poly[0], poly[k - 1], poly[k]});
+                }
+            }
+        }
+    }
+
+    fs::path file_;
+    std::ifstream in_;
+    std::string format_;
+    std::vector<PlyHeader::Element> elements_;
+};
+
 }  // namespace
 
 bool PlyReader::canRead(const fs::path& file) {
-    FilePtr f(std::fopen(file.c_str(), "rb"));
-    std::string whyNot;
-    return f && parseHeader(f.get(), whyNot).has_value();
+    try {
+        std::string whyNot;
+        return directLayout(parseHeader(file), whyNot).has_value();
+    } catch (const Error&) {
+        return false;
+    }
+}
+
+bool PlyReader::hasVertexAttributes(const fs::path& file) {
+    return parseHeader(file).hasVertexAttributes();
+}
+
+TriangleMesh PlyReader::readAny(const fs::path& file) {
+    const PlyHeader header = parseHeader(file);
+    return GeneralReader(file, header).read();
 }
 
 TriangleMesh PlyReader::read(const fs::path& file) {
@@ -245,9 +471,12 @@ TriangleMesh PlyReader::read(const fs::path& file) {
         fail(file, "no such file or not readable");
     }
     std::string whyNot;
-    const std::optional<Layout> layout = parseHeader(f.get(), whyNot);
+    const std::optional<Layout> layout = directLayout(parseHeader(file), whyNot);
     if (!layout) {
         fail(file, whyNot);
+    }
+    if (std::fseek(f.get(), static_cast<long>(layout->dataOffset), SEEK_SET) != 0) {
+        fail(file, "read error");
     }
     std::error_code ec;
     const auto fileSize = fs::file_size(file, ec);

@@ -6,7 +6,9 @@
 
 namespace spindrift::geometry {
 
-/// A direct reader for the binary PLY meshes Spindrift writes (TriangleMesh::save, hence
+/// The one PLY reader of the suite, with one header parser and two ways through the data.
+///
+/// The direct way, for the binary PLY meshes Spindrift writes (TriangleMesh::save, hence
 /// sphSurface's `<t>/surface/*.ply`): `format binary_little_endian`, a `vertex` element of
 /// `float` scalars only (x, y, z, optionally nx, ny, nz, then any named attributes such as
 /// `U.x`), and a `face` element whose only property is `list uchar int vertex_indices` (or
@@ -14,8 +16,11 @@ namespace spindrift::geometry {
 /// for a 2M-triangle surface takes a small fraction of the time assimp needs (the render
 /// loads one per frame). Polygons with more than three corners are fan triangulated.
 ///
-/// Anything else (ascii or big-endian PLY, other scalar types, extra face properties, other
-/// formats) goes through TriangleMesh::load, so `load` reads every file TriangleMesh does.
+/// The general way, readAny(), reads any PLY (ascii or binary of either byte order, any
+/// scalar types) one value at a time, keeping named vertex attributes, which assimp drops:
+/// TriangleMesh::load uses it for such files. load() takes the direct way when it can and
+/// TriangleMesh::load (assimp for other formats) otherwise, so it reads every file
+/// TriangleMesh does.
 ///
 /// ```cpp
 /// TriangleMesh m = PlyReader::load(run.setPath(t, "surface") / "surface.ply");
@@ -32,6 +37,14 @@ public:
 
     /// `read` when canRead(file), else TriangleMesh::load(file).
     static TriangleMesh load(const std::filesystem::path& file);
+
+    /// Whether the PLY `file`'s vertices carry scalar properties beyond x, y, z and nx, ny,
+    /// nz (reads the header only). Throws spindrift::Error when it is not a PLY header.
+    static bool hasVertexAttributes(const std::filesystem::path& file);
+
+    /// Reads any PLY `file` the general way (no checks beyond the format's own: the caller
+    /// checks the mesh). Throws spindrift::Error naming the file on a malformed one.
+    static TriangleMesh readAny(const std::filesystem::path& file);
 };
 
 }  // namespace spindrift::geometry
