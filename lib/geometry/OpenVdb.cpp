@@ -104,6 +104,12 @@ void writeGrids(const fs::path& file,
     atomic.commit();
 }
 
+void writeGrid(const fs::path& file, const openvdb::GridBase::Ptr& grid, const std::string& name) {
+    openvdb::GridBase::Ptr named = grid->copyGrid();  // shares the tree
+    named->setName(name);
+    writeGrids(file, {named});
+}
+
 geometry::BoundingBox activeWorldBounds(const openvdb::FloatGrid& grid) {
     const openvdb::CoordBBox b = grid.evalActiveVoxelBoundingBox();
     const auto lo = grid.indexToWorld(b.min().asVec3d() - openvdb::Vec3d(0.5));

@@ -39,6 +39,12 @@ void writeGrids(const std::filesystem::path& file,
                 const openvdb::GridPtrVec& grids,
                 const openvdb::MetaMap& fileMetadata = openvdb::MetaMap());
 
+/// Writes `grid` alone, named `name`, as writeGrids does; `grid` itself keeps its name (a
+/// shallow copy is renamed).
+void writeGrid(const std::filesystem::path& file,
+               const openvdb::GridBase::Ptr& grid,
+               const std::string& name);
+
 /// The world box covered by the active voxels of `grid`, each voxel a cube around its
 /// centre (hence the half voxel on both sides).
 geometry::BoundingBox activeWorldBounds(const openvdb::FloatGrid& grid);

@@ -204,10 +204,7 @@ std::unique_ptr<DensityVolume> DensityVolume::fromDense(const Vec3f& origin,
 }
 
 void DensityVolume::write(const std::filesystem::path& file, const std::string& gridName) const {
-    // A shallow copy renames without touching the grid the renderer holds.
-    openvdb::GridBase::Ptr named = impl_->grid->copyGrid();
-    named->setName(gridName);
-    vdb::writeGrids(file, {named});
+    vdb::writeGrid(file, impl_->grid, gridName);
 }
 
 geometry::BoundingBox DensityVolume::bounds() const {

@@ -89,10 +89,7 @@ std::unique_ptr<LevelSetSurface> LevelSetSurface::fromDense(const Vec3f& origin,
 }
 
 void LevelSetSurface::write(const std::filesystem::path& file, const std::string& gridName) const {
-    // A shallow copy renames without touching the grid the renderer holds.
-    openvdb::GridBase::Ptr named = impl_->grid->copyGrid();
-    named->setName(gridName);
-    vdb::writeGrids(file, {named});
+    vdb::writeGrid(file, impl_->grid, gridName);
 }
 
 geometry::BoundingBox LevelSetSurface::bounds() const {
