@@ -195,7 +195,7 @@ def main():
               ["particles.ffconcat", "particles_1.png"], "-view particles -latestTime",
               out + err + str(os.listdir(out_dir)))
         code, out, err = run(exe, "-case", root, "-view", "side")
-        check(code == 1 and "-view: unknown view 'side'; renderDict has: front, particles, preview"
+        check(code == 1 and "-view: unknown 'side'; valid: front, particles, preview (views of renderDict)"
               in err, "unknown view", err)
 
         # A missing input names the file and what makes it, before any image is written.
