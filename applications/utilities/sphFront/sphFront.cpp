@@ -1,21 +1,14 @@
 // sphFront: the surge front of a dam break at each selected time (the leading edge of the
 // fluid along a direction, spray left out), written to postProcessing/sphFront/front.dat.
 #include "core/Args.h"
-#include "core/AtomicFile.h"
 #include "core/Case.h"
 #include "core/Error.h"
-#include "core/FieldIO.h"
 #include "core/Log.h"
-#include "sph/SurgeFront.h"
+#include "sph/FrontHistory.h"
 
 #include <cmath>
-#include <cstdio>
-#include <filesystem>
-#include <fstream>
-#include <sstream>
 
 using namespace spindrift;
-namespace fs = std::filesystem;
 
 namespace {
 
@@ -29,12 +22,6 @@ Vec3d parseVector(const Args& args, const std::string& option, const std::string
     } catch (const Error&) {
         throw Error("-" + option + ": expected a vector '(x y z)', found '" + text + "'");
     }
-}
-
-std::string vectorText(const Vec3d& v) {
-    std::ostringstream s;
-    s << '(' << v.x() << ' ' << v.y() << ' ' << v.z() << ')';
-    return s.str();
 }
 
 }  // namespace
@@ -70,58 +57,7 @@ int main(int argc, char* argv[]) {
         }
         const sph::SurgeFront front(direction, origin, radiusSpacings * spacing, minNeighbours);
 
-        const std::vector<Instant> times = run.selectedTimes(args, log, set);
-        if (times.empty()) {
-            throw Error(run.path("").string() + ": no selected time folder has " + set +
-                        "/positions");
-        }
-        log.info("Front    : along ", vectorText(front.direction()), " from ", vectorText(origin),
-                 ", particles with >= ", minNeighbours, " neighbours within ", front.radius(),
-                 " m");
-
-        const fs::path dir = run.path("postProcessing/sphFront");
-        fs::create_directories(dir);
-        const fs::path file = dir / "front.dat";
-        AtomicFile atomic(file);
-        const fs::path& staging = atomic.path();
-        {
-            std::ofstream out(staging, std::ios::trunc);
-            if (!out) {
-                throw Error(staging.string() + ": cannot write");
-            }
-            out << "# Surge front of set " << set << ": max (x - origin) . direction over "
-                << "particles with >= " << minNeighbours << " neighbours within " << front.radius()
-                << " m\n"
-                << "# direction " << vectorText(front.direction()) << "  origin "
-                << vectorText(origin) << '\n'
-                << "# Time front\n"
-                << "# [s] [m]\n";
-            for (const Instant& t : times) {
-                const std::vector<Vec3> x =
-                    readVectorField<Real>(run.setPath(t, set) / "positions");
-                sph::VectorField positions;
-                positions.resize(x.size());
-                for (std::size_t i = 0; i < x.size(); ++i) {
-                    positions.set(i, x[i]);
-                }
-                const sph::SurgeFront::Result r = front.measure(positions);
-                if (r.particle < 0) {
-                    log.warning("time ", t.name, ": none of the ", x.size(),
-                                " particles has enough neighbours; no front written");
-                    continue;
-                }
-                char line[96];
-                std::snprintf(line, sizeof line, "%.10g %.8g\n", t.value, r.front);
-                out << line;
-                log.info("Time = ", t.name, "  front = ", r.front, " m  (", r.counted, " of ",
-                         x.size(), " particles counted)");
-            }
-            if (!out.flush()) {
-                throw Error(staging.string() + ": write failed");
-            }
-        }
-        atomic.commit();
-        log.info("Written ", file.string());
+        sph::writeFrontHistory(run, front, set, run.selectedTimes(args, log, set), log);
         log.end();
     });
 }
