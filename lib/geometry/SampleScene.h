@@ -54,20 +54,21 @@ struct SampleResult {
 /// an error before anything is sampled or written; sample() then adds the errors only
 /// sampling can find (an empty region, regions of different phases overlapping).
 ///
-/// key             | meaning                                                    | default
-/// ----------------|------------------------------------------------------------|--------
-/// particleSpacing | fluid lattice spacing s (m), > 0                           | required
-/// lattice         | cubic or hcp                                               | cubic
-/// latticeOrigin   | a point of one lattice shared by all regions (m)           | per region: box
-/// min + s/2 jitter          | random displacement / s, in [0, 0.5)                       | 0 seed
-/// | jitter and Poisson disk seed                               | 1 gap             | no fluid
-/// particle closer than this to a boundary particle  | s / 2 kernelSupport   | support of the
-/// boundary volume sum (m)                     | 2 s boundaryLayers  | layers of boundary particles
-/// | max(1, ceil((support - gap)/s)) meshVoxelSize   | voxel of mesh distance grids (m) | s / 2
-/// distanceVoxelSize | voxel of the written boundary distance grids (m)         | s
-/// domain          | { min (..); max (..); } : nothing is sampled outside       | required
-/// fluid           | { <region> { <shape>; phase; U; velocityField; ocean; } }  | required
-/// boundaries      | { <name> { <shape>; layers; motion { ... } } }             | none
+/// | key               | meaning                                                   | default |
+/// |-------------------|-----------------------------------------------------------|---------|
+/// | particleSpacing   | fluid lattice spacing s (m), > 0                          | required |
+/// | lattice           | cubic or hcp                                              | cubic |
+/// | latticeOrigin     | a point of one lattice shared by all regions (m)          | per region: box min + s/2 |
+/// | jitter            | random displacement / s, in [0, 0.5)                      | 0 |
+/// | seed              | jitter and Poisson disk seed                              | 1 |
+/// | gap               | no fluid particle closer than this to a boundary particle | s / 2 |
+/// | kernelSupport     | support of the boundary volume sum (m)                    | 2 s |
+/// | boundaryLayers    | layers of boundary particles                              | max(1, ceil((support - gap)/s)) |
+/// | meshVoxelSize     | voxel of mesh distance grids (m)                          | s / 2 |
+/// | distanceVoxelSize | voxel of the written boundary distance grids (m)          | s |
+/// | domain            | { min (..); max (..); } : nothing is sampled outside      | required |
+/// | fluid             | { <region> { <shape>; phase; U; velocityField; ocean; } } | required |
+/// | boundaries        | { <name> { <shape>; layers; motion { ... } } }            | none |
 ///
 /// Shapes are described in ShapeFactory.h; docs/sphSample.md has the whole reference.
 class SampleScene {

@@ -44,12 +44,11 @@ void registerKernels(Registry<Kernel, Real>& registry);
 
 /// Reads the kernel from system/sphSchemes:
 ///
-/// | key              | meaning                                    | required | default        |
-/// |------------------|--------------------------------------------|----------|----------------|
-/// | kernel/type      | cubicSpline, wendlandC2, wendlandC4, poly6, spiky, poly6Spiky | no |
-/// cubicSpline | | h                | smoothing length (m); support H = 2h       | one of h,
-/// support | 1 spacing | | support          | support radius H (m), = cell size of the neighbour
-/// search | | 2 spacings |
+/// | key         | meaning                                                        | required          | default     |
+/// |-------------|----------------------------------------------------------------|-------------------|-------------|
+/// | kernel/type | cubicSpline, wendlandC2, wendlandC4, poly6, spiky, poly6Spiky  | no                | cubicSpline |
+/// | h           | smoothing length (m); support H = 2h                           | one of h, support | 1 spacing   |
+/// | support     | support radius H (m), = cell size of the neighbour search      |                   | 2 spacings  |
 ///
 /// ```
 /// kernel { type cubicSpline; }

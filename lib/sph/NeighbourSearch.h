@@ -39,13 +39,11 @@ struct NeighbourCandidates {
 
 /// Settings of the neighbour search (`neighbourSearch` in system/sphSchemes).
 ///
-/// | key          | meaning                                              | default          |
-/// |--------------|------------------------------------------------------|------------------|
-/// | type         | indexSort, zIndexSort, spatialHashing, compactHashing | compactHashing  |
-/// | sortInterval | updates between reorderings of the fluid particles along the grid's cell order
-/// (Z-curve for zIndexSort and compactHashing); 0: never | 1 (indexSort, zIndexSort), 0
-/// (spatialHashing), 100 (compactHashing) | | storeLists   | keep neighbour lists (CSR) after each
-/// update         | yes              |
+/// | key          | meaning                                                                                                                  | default |
+/// |--------------|--------------------------------------------------------------------------------------------------------------------------|---------|
+/// | type         | indexSort, zIndexSort, spatialHashing, compactHashing                                                                    | compactHashing |
+/// | sortInterval | updates between reorderings of the fluid particles along the grid's cell order (Z-curve for zIndexSort and compactHashing); 0: never | 1 (indexSort, zIndexSort), 0 (spatialHashing), 100 (compactHashing) |
+/// | storeLists   | keep neighbour lists (CSR) after each update                                                                             | yes     |
 ///
 /// ```
 /// neighbourSearch

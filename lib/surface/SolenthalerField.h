@@ -13,7 +13,8 @@ namespace spindrift::surface {
 /// The Jacobian is not symmetric; we take the eigenvalues of its symmetric part, which are
 /// real (the paper leaves this open).
 ///
-/// Usage (surfaceDict): the keys of zhuBridson (type solenthaler) and
+/// Usage (surfaceDict): the keys of zhuBridson (with `type solenthaler`), and
+///
 /// | key | meaning | required | default |
 /// |---|---|---|---|
 /// | tLow | EVmax below which f = 1 | no | 0.4 (the paper's) |

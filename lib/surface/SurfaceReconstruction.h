@@ -28,13 +28,14 @@ namespace spindrift::surface {
 /// | particleRadius | r, m (splashsurf -r) | yes | |
 /// | smoothingLength | l in r; kernel support h = 2 l r (splashsurf -l) | no | 2 |
 /// | cubeSize | grid cell in r (splashsurf -c) | no | 0.5 |
-/// | field | sub-dictionary: `type` (see Register.cpp) and the method's keys; `isoValue` is
-/// splashsurf's -t | no | { type colourField; } | | blockCells | narrow-band block edge, cells | no
-/// | 4 | | bounds | ((x0 y0 z0) (x1 y1 z1)): particles outside are left out | no | none | |
-/// mesh/smoothing | see MeshSmoothing | no | none | | mesh/decimation | see MeshDecimation | no |
-/// none | | mesh/normals | write vertex normals | no | yes | | mesh/attributes | particle fields to
-/// interpolate onto the vertices | no | (U) when present | | write/ply, write/obj, write/vdb |
-/// output files | no | yes, no, yes |
+/// | field | sub-dictionary: `type` (see Register.cpp) and the method's keys; `isoValue` is splashsurf's -t | no | { type colourField; } |
+/// | blockCells | narrow-band block edge, cells | no | 4 |
+/// | bounds | ((x0 y0 z0) (x1 y1 z1)): particles outside are left out | no | none |
+/// | mesh/smoothing | see MeshSmoothing | no | none |
+/// | mesh/decimation | see MeshDecimation | no | none |
+/// | mesh/normals | write vertex normals | no | yes |
+/// | mesh/attributes | particle fields to interpolate onto the vertices | no | (U) when present |
+/// | write/ply, write/obj, write/vdb | output files | no | yes, no, yes |
 struct SurfaceSettings {
     FieldSettings field;
     int blockCells = 4;

@@ -29,17 +29,19 @@ enum class BudgetPolicy { shortestLifetime, oldest };
 /// | subSteps | advection steps per fluid output interval | no | 1 |
 /// | foamScale | global multiplier of the number generated | no | 1 |
 /// | trappedAir {min max k} | tau_ta range, k_ta (1/s) | no | 5 20 4000 |
-/// | waveCrest {min max k minCosine} | tau_wc range, k_wc (1/s), v.n threshold | no | 2 8 50000 0.6
-/// | | kineticEnergy {min max} | tau_k range (J) | no | 5 50 | | lifetime | (min max) lifetime of a
-/// new particle (s) | no | (2 5) | | sprayNeighbours | fewer fluid neighbours than this: spray | no
-/// | 6 | | bubbleNeighbours | more fluid neighbours than this: bubble | no | 20 | | spray {drag} |
-/// linear air drag of spray (1/s) | no | 0 | | bubble {buoyancy drag} | k_b, k_d (section 4) | no |
-/// 2 0.8 | | domain {min max outside} | box (m); outside: kill or clamp | no | unbounded | |
-/// maxParticles | particle budget | no | 10000000 | | budgetPolicy | shortestLifetime or oldest:
-/// removed first | no | shortestLifetime | | particleSpacing | fluid spacing (m) | no |
-/// constant/particleProperties | | support | kernel support H (m) | no | system/sphSchemes, else 2
-/// spacings | | restDensity | kg/m^3, for the particle mass | no | constant/fluidProperties, else
-/// 1000 |
+/// | waveCrest {min max k minCosine} | tau_wc range, k_wc (1/s), v.n threshold | no | 2 8 50000 0.6 |
+/// | kineticEnergy {min max} | tau_k range (J) | no | 5 50 |
+/// | lifetime | (min max) lifetime of a new particle (s) | no | (2 5) |
+/// | sprayNeighbours | fewer fluid neighbours than this: spray | no | 6 |
+/// | bubbleNeighbours | more fluid neighbours than this: bubble | no | 20 |
+/// | spray {drag} | linear air drag of spray (1/s) | no | 0 |
+/// | bubble {buoyancy drag} | k_b, k_d (section 4) | no | 2 0.8 |
+/// | domain {min max outside} | box (m); outside: kill or clamp | no | unbounded |
+/// | maxParticles | particle budget | no | 10000000 |
+/// | budgetPolicy | shortestLifetime or oldest: removed first | no | shortestLifetime |
+/// | particleSpacing | fluid spacing (m) | no | constant/particleProperties |
+/// | support | kernel support H (m) | no | system/sphSchemes, else 2 spacings |
+/// | restDensity | kg/m^3, for the particle mass | no | constant/fluidProperties |
 struct FoamSettings {
     std::uint64_t seed = 1;
     int subSteps = 1;

@@ -123,3 +123,11 @@ if(SPINDRIFT_PYTHON3)
                                     ${CMAKE_SOURCE_DIR})
   set_tests_properties(moduleLinks PROPERTIES TIMEOUT 30)
 endif()
+
+# docs/reference.md is what the Usage tables of lib/'s headers say (docs/reference.py
+# writes it; this fails with the diff when a header changed and the page was not rewritten).
+if(SPINDRIFT_PYTHON3)
+  add_test(NAME referenceDocs COMMAND ${SPINDRIFT_PYTHON3} ${CMAKE_SOURCE_DIR}/docs/reference.py
+                                      --check ${CMAKE_SOURCE_DIR})
+  set_tests_properties(referenceDocs PROPERTIES TIMEOUT 30)
+endif()
