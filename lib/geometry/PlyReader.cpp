@@ -2,6 +2,7 @@
 
 #include "core/Error.h"
 #include "core/Parallel.h"
+#include "geometry/FileExtension.h"
 
 #include <algorithm>
 #include <atomic>
@@ -521,10 +522,7 @@ TriangleMesh PlyReader::read(const fs::path& file) {
 }
 
 TriangleMesh PlyReader::load(const fs::path& file) {
-    std::string ext = file.extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(),
-                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-    if (ext == ".ply" && canRead(file)) {
+    if (lowerExtension(file) == ".ply" && canRead(file)) {
         return read(file);
     }
     return TriangleMesh::load(file);
