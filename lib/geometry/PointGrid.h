@@ -12,6 +12,10 @@ namespace spindrift::geometry {
 /// sorted by cell (a counting sort over cell keys), cells found through a hash map, each
 /// query visiting the 27 cells around it. Used by sampling (gap removal, Poisson disk,
 /// boundary volumes); the solver's own search lives in lib/sph.
+///
+/// Why not sph::CellGrid: sampling queries a few million double-precision points once, at
+/// arbitrary radii up to the cell size; the solver's grid is float, rebuilt every step and
+/// tuned (Z-order, SIMD) for its one support radius. Merging them is open (issue 15).
 class PointGrid {
 public:
     /// `cellSize` (m) must be at least the largest query radius. `points` is referenced, not

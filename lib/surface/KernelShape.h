@@ -12,6 +12,10 @@ namespace spindrift::surface {
 /// not the other, so they agree to a few ulps, not bit for bit: lattice values that must
 /// agree bit for bit all go through the same SIMD code.
 ///
+/// Why not sph::CubicSplineKernel: that one is scalar, per pair, in the survey's h = H / 2;
+/// this one is evaluated on SIMD lanes per lattice vertex, in support units, as splashsurf
+/// writes it. The two agree (W = 8/(pi H^3) w(r/H) is the survey's W with h = H/2).
+///
 /// cubicSpline: the M4 B-spline of Monaghan & Lattanzio (1985) with compact support h, as
 /// splashsurf and SPlisHSPlasH write it: W(r) = 8 / (pi h^3) w(q) with
 /// w(q) = 6 (q^3 - q^2) + 1 for q <= 1/2 and 2 (1 - q)^3 for 1/2 < q <= 1. Unit integral.
