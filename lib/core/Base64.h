@@ -9,9 +9,9 @@ namespace spindrift {
 /// Appends the standard base64 encoding (RFC 4648 section 4, `=` padded, no line breaks) of
 /// `size` bytes at `data` to `out`: 4 characters for every 3 bytes, rounded up.
 ///
-/// VTK's XML readers take appended or inline data in this encoding, and unlike raw bytes
-/// it is valid XML text, which any expat parses (issue 14: expat 2.6's reparse deferral
-/// makes ParaView 5.11 fail on raw appended blocks).
+/// VTK's XML readers take inline `format="binary"` arrays in this encoding, which, unlike
+/// raw bytes, is XML text that any expat parses to the end (issue 14: under expat 2.6's
+/// reparse deferral ParaView 5.11 reads no appended block at all, raw or base64).
 void appendBase64(std::string& out, const void* data, std::size_t size);
 
 /// The bytes that `text` encodes; throws spindrift::Error on a character outside the

@@ -2,8 +2,8 @@
 """What a user opens after `make demo`: the damBreak tutorial's VTK/ series in ParaView.
 
 Issue 14: Debian's security updates of libexpat1 (2.5.0-1+deb12u2 and later) make
-ParaView 5.11's XML readers fail on raw appended data, so a series that opened before the
-update showed 0 points after it. This test runs the tutorial's own Allrun (make demo's
+ParaView 5.11's XML readers fail on appended data (raw or base64), so a series that opened
+before the update showed 0 points after it. This test runs the tutorial's own Allrun (make demo's
 script) in a temporary copy, cut to 0.16 s (four written times after 0, whitewater in the
 last two): sphSample, sphSolve, sphSurface, sphFoam, sphRender (every frame a PNG) and
 sphToVTK. Then it opens every .pvd that sphToVTK wrote with
