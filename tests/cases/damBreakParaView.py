@@ -1,16 +1,16 @@
 #!/usr/bin/env python3
 """What a user opens after `make demo`: the damBreak tutorial's VTK/ series in ParaView.
 
-Issue 14: Debian's security updates of libexpat1 (2.5.0-1+deb12u2 and later) make
-ParaView 5.11's XML readers fail on appended data (raw or base64), so a series that opened
-before the update showed 0 points after it. This test runs the tutorial's own Allrun (make demo's
+Issue 14: Debian's security updates of libexpat1 (2.5.0-1+deb12u2 and later) make ParaView
+5.11's XML readers fail on appended data (raw or base64), so a series that opened before
+the update showed 0 points after it. This test runs the tutorial's own Allrun (make demo's
 script) in a temporary copy, cut to 0.16 s (four written times after 0, whitewater in the
 last two): sphSample, sphSolve, sphSurface, sphFoam, sphRender (every frame a PNG) and
-sphToVTK. Then it opens every .pvd that sphToVTK wrote with
-ParaView's PVDReader in pvpython and checks, at every time step, every point and every
-array against the field files and PLY meshes they were made from; then the walls' .vtp and
-every legacy .vtk likewise. It prints the paraview and libexpat1 versions it ran against.
-Exits 77 (CTest's skip code) without pvpython.
+sphToVTK. Then it opens every .pvd that sphToVTK wrote with ParaView's PVDReader in
+pvpython and checks, at every time step, every point and every array against the field
+files and PLY meshes they were made from; then the walls' .vtp and every legacy .vtk
+likewise. It prints the paraview and libexpat1 versions it ran against. Exits 77 (CTest's
+skip code) without pvpython.
 
 Usage: damBreakParaView.py BINDIR SOURCEDIR
 """
