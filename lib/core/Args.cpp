@@ -61,8 +61,8 @@ void Args::addCommon() {
     options_.push_back({"latestTime", "", "select the latest time", true});
     options_.push_back({"dict", "FILE", "read this dictionary instead of the case's own", true});
     options_.push_back({"threads", "N",
-                        "worker threads (default: SPINDRIFT_THREADS, OMP_NUM_THREADS or every "
-                        "core)",
+                        "worker threads, at most four per core (default: SPINDRIFT_THREADS, "
+                        "OMP_NUM_THREADS or every core)",
                         true});
     options_.push_back({"noBanner", "", "do not print the banner", true});
     options_.push_back({"help", "", "print this help and exit", true});
@@ -164,6 +164,10 @@ bool Args::parse(std::ostream& out) {
         const int n = get<int>("threads");
         if (n < 1) {
             throw Error("-threads: expected a positive integer, found '" + get("threads") + "'");
+        }
+        if (n > maxThreadCount()) {
+            throw Error("-threads: expected at most " + std::to_string(maxThreadCount()) +
+                        " (four per hardware thread of this machine), found " + get("threads"));
         }
         setThreadCount(n);
     }

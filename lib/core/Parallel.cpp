@@ -2,10 +2,10 @@
 
 #include <tbb/global_control.h>
 
-#include <omp.h>
-
+#include <algorithm>
 #include <cstdlib>
 #include <memory>
+#include <omp.h>
 #include <string>
 #include <thread>
 
@@ -13,18 +13,22 @@ namespace spindrift {
 
 namespace {
 
+int hardwareThreads() {
+    const unsigned hw = std::thread::hardware_concurrency();
+    return hw > 0 ? static_cast<int>(hw) : 1;
+}
+
 int threadsFromEnvironment() {
     for (const char* name : {"SPINDRIFT_THREADS", "OMP_NUM_THREADS"}) {
         if (const char* value = std::getenv(name)) {
             char* end = nullptr;
             long n = std::strtol(value, &end, 10);
             if (end != value && n > 0) {
-                return static_cast<int>(n);
+                return static_cast<int>(std::min<long>(n, maxThreadCount()));
             }
         }
     }
-    unsigned hw = std::thread::hardware_concurrency();
-    return hw > 0 ? static_cast<int>(hw) : 1;
+    return hardwareThreads();
 }
 
 int& currentThreads() {
@@ -44,7 +48,13 @@ std::unique_ptr<tbb::global_control>& tbbLimit() {
 
 }  // namespace
 
-int threadCount() { return currentThreads(); }
+int threadCount() {
+    return currentThreads();
+}
+
+int maxThreadCount() {
+    return std::max(4, 4 * hardwareThreads());
+}
 
 void setThreadCount(int n) {
     if (n < 1) {
@@ -52,10 +62,12 @@ void setThreadCount(int n) {
     }
     currentThreads() = n;
     omp_set_num_threads(n);
-    tbbLimit() = std::make_unique<tbb::global_control>(
-        tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(n));
+    tbbLimit() = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
+                                                       static_cast<std::size_t>(n));
 }
 
-int threadIndex() { return omp_get_thread_num(); }
+int threadIndex() {
+    return omp_get_thread_num();
+}
 
 }  // namespace spindrift

@@ -12,6 +12,12 @@ int threadCount();
 /// Sets the thread count for every later parallel loop (OpenMP and TBB alike).
 void setThreadCount(int n);
 
+/// The most threads a run may ask for: four per hardware thread (at least 4). More only
+/// slows every parallel loop down, and tens of thousands exhaust the thread stacks
+/// (`-threads 100000` crashed five applications; 10000 ran for minutes). `-threads` above it
+/// is an error; SPINDRIFT_THREADS and OMP_NUM_THREADS above it are cut to it.
+int maxThreadCount();
+
 /// Calls `f(i)` for every i in [begin, end), each exactly once, split statically over the
 /// worker threads. Statically split loops over Z-ordered particles keep each thread on a
 /// compact block of memory. `f` must not throw.

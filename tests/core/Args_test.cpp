@@ -74,6 +74,11 @@ TEST(Args, BadCommandLines) {
     EXPECT_EQ(parseError(extra), "unexpected argument 'b'; see 'app -help'");
     Args threads({"-threads", "0"}, "app", "test");
     EXPECT_EQ(parseError(threads), "-threads: expected a positive integer, found '0'");
+    // Tens of thousands of threads crashed the applications (issue 16).
+    Args many({"-threads", "100000"}, "app", "test");
+    EXPECT_EQ(parseError(many), "-threads: expected at most " + std::to_string(maxThreadCount()) +
+                                    " (four per hardware thread of this machine), found 100000");
+    EXPECT_GE(maxThreadCount(), 4);
     Args caseDir({"-case", "/nonexistent/case"}, "app", "test");
     EXPECT_EQ(parseError(caseDir), "-case: '/nonexistent/case' is not a directory");
 }
