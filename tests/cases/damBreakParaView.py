@@ -14,6 +14,7 @@ skip code) without pvpython.
 
 Usage: damBreakParaView.py BINDIR SOURCEDIR
 """
+import json
 import os
 import re
 import shutil
@@ -48,7 +49,6 @@ def read_field(path):
         arch = re.search(r"scalar=(\d+)", head)
         bits = int(arch.group(1)) if arch else 64
         code = "i" if cls == "labelField" else ("f" if bits == 32 else "d")
-        size = struct.calcsize(code)
         values = list(struct.unpack_from("<%d%s" % (n * comps, code), data, body))
     else:
         text = data[body:data.rindex(b")")].decode().replace("(", " ").replace(")", " ")
@@ -81,6 +81,9 @@ def check_dataset(data, source, what, dsa, np):
           "%s: %d points of %d in %s" % (what, data.GetNumberOfPoints(), n, source))
     if data.GetNumberOfPoints() != n or n == 0:
         return kind
+    # The tutorial writes float32 fields and sphToVTK copies them as Float32, so the values
+    # come back exactly; 1e-6 (m, and relative for the arrays) only absorbs a double build's
+    # or an ascii case's rounding, far below any misread (a wrong offset or byte order).
     check(np.allclose(np.asarray(data.Points).ravel(), pos, rtol=0, atol=1e-6),
           what + ": the points are the positions")
     for name in sorted(os.listdir(source)):
@@ -161,7 +164,6 @@ def version(package):
 def main():
     global SOURCES
     if len(sys.argv) == 4 and sys.argv[1] == "--inside-pvpython":
-        import json
         with open(sys.argv[3]) as f:
             SOURCES = json.load(f)
         inside_pvpython(sys.argv[2])
@@ -223,7 +225,6 @@ def main():
                     sources[vtp] = os.path.join(case, time, name)
         check(len(sources) >= 6, "sphToVTK's log names the data sets it wrote (%d)" % len(sources),
               log)
-        import json
         table = os.path.join(work, "sources.json")
         with open(table, "w") as f:
             json.dump(sources, f)
