@@ -5,19 +5,22 @@
 
 namespace spindrift::sph {
 
+namespace {
+
+template <class K>
+void addKernel(Registry<Kernel, Real>& r) {
+    r.add(K::typeName, [](const Dictionary&, Real H) { return std::make_unique<Kernel>(K(H)); });
+}
+
+}  // namespace
+
 void registerKernels(Registry<Kernel, Real>& r) {
-    r.add("cubicSpline",
-          [](const Dictionary&, Real H) { return std::make_unique<Kernel>(CubicSplineKernel(H)); });
-    r.add("wendlandC2",
-          [](const Dictionary&, Real H) { return std::make_unique<Kernel>(WendlandC2Kernel(H)); });
-    r.add("wendlandC4",
-          [](const Dictionary&, Real H) { return std::make_unique<Kernel>(WendlandC4Kernel(H)); });
-    r.add("poly6",
-          [](const Dictionary&, Real H) { return std::make_unique<Kernel>(Poly6Kernel(H)); });
-    r.add("spiky",
-          [](const Dictionary&, Real H) { return std::make_unique<Kernel>(SpikyKernel(H)); });
-    r.add("poly6Spiky",
-          [](const Dictionary&, Real H) { return std::make_unique<Kernel>(Poly6SpikyKernel(H)); });
+    addKernel<CubicSplineKernel>(r);
+    addKernel<WendlandC2Kernel>(r);
+    addKernel<WendlandC4Kernel>(r);
+    addKernel<Poly6Kernel>(r);
+    addKernel<SpikyKernel>(r);
+    addKernel<Poly6SpikyKernel>(r);
 }
 
 }  // namespace spindrift::sph

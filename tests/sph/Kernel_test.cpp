@@ -28,7 +28,14 @@ using Kernels = ::testing::Types<CubicSplineKernel,
                                  Poly6Kernel,
                                  SpikyKernel,
                                  Poly6SpikyKernel>;
-TYPED_TEST_SUITE(KernelTest, Kernels);
+// Each typed test named by the kernel's keyword (KernelTest/cubicSpline.IntegratesToOne).
+struct KernelName {
+    template <class K>
+    static std::string GetName(int) {
+        return K::typeName;
+    }
+};
+TYPED_TEST_SUITE(KernelTest, Kernels, KernelName);
 
 // Offsets (in lattice spacings) of a cubic lattice block big enough for the support.
 std::vector<Vec3d> latticeOffsets(int half) {
