@@ -148,6 +148,16 @@ private:
     static constexpr std::int32_t keyOffset = 1 << 20;
     static constexpr std::uint64_t emptyKey = ~std::uint64_t(0);
 
+    // Appends a non-empty range to out[0, n), merged into the last one when it starts where
+    // that one ends (the next cell right behind the last: indexSort's x neighbours).
+    static void appendRange(SlotRange* out, int& n, const SlotRange& r) {
+        if (n > 0 && out[n - 1].end == r.begin) {
+            out[n - 1].end = r.end;
+        } else {
+            out[n++] = r;
+        }
+    }
+
     // The used cell with packed key `key`, or -1 (compactHashing's table).
     Index tableFind(std::uint64_t key) const {
         for (std::uint64_t h = mix(key) & tableMask_;; h = (h + 1) & tableMask_) {
@@ -294,12 +304,7 @@ inline int CellGrid::rangesAround(const CellCoord& c, SlotRange* out) const {
                 continue;
             }
             const Index cell = table_[h].cell;
-            const SlotRange r{cellBegin_[cell], cellBegin_[cell + 1]};
-            if (n > 0 && out[n - 1].end == r.begin) {
-                out[n - 1].end = r.end;
-            } else {
-                out[n++] = r;
-            }
+            appendRange(out, n, {cellBegin_[cell], cellBegin_[cell + 1]});
         }
         return n;
     }
@@ -320,12 +325,7 @@ inline int CellGrid::rangesAround(const CellCoord& c, SlotRange* out) const {
                         continue;
                     }
                 }
-                if (n > 0 && out[n - 1].end == r.begin) {
-                    // the next cell right behind the last one (indexSort's x neighbours)
-                    out[n - 1].end = r.end;
-                } else {
-                    out[n++] = r;
-                }
+                appendRange(out, n, r);
             }
         }
     }
@@ -354,12 +354,7 @@ inline int CellGrid::rangesAroundMemo(const CellCoord& c, SlotRange* out, Lookup
                 if (cell < 0) {
                     continue;
                 }
-                const SlotRange r{cellBegin_[cell], cellBegin_[cell + 1]};
-                if (n > 0 && out[n - 1].end == r.begin) {
-                    out[n - 1].end = r.end;
-                } else {
-                    out[n++] = r;
-                }
+                appendRange(out, n, {cellBegin_[cell], cellBegin_[cell + 1]});
             }
         }
     }

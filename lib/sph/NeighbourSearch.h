@@ -174,15 +174,14 @@ private:
             f(j);
         }
     }
+    /// A query point (m) and the particle it is, skipped in the scan (-1: none).
+    struct Query {
+        Real x, y, z;
+        Index self;
+    };
     template <class F>
-    void scan(const CellGrid& target,
-              const SlotRange* ranges,
-              int count,
-              Real qx,
-              Real qy,
-              Real qz,
-              Index self,
-              F& f) const;
+    void scan(
+        const CellGrid& target, const SlotRange* ranges, int count, const Query& q, F& f) const;
 
     Real support_;
     Real support2_;
@@ -213,25 +212,19 @@ private:
 };
 
 template <class F>
-void NeighbourSearch::scan(const CellGrid& target,
-                           const SlotRange* ranges,
-                           int count,
-                           Real qx,
-                           Real qy,
-                           Real qz,
-                           Index self,
-                           F& f) const {
+void NeighbourSearch::scan(
+    const CellGrid& target, const SlotRange* ranges, int count, const Query& q, F& f) const {
     const Real* X = target.slotX().data();
     const Real* Y = target.slotY().data();
     const Real* Z = target.slotZ().data();
     const Index* P = target.slotParticle().data();
     for (int r = 0; r < count; ++r) {
         for (Index k = ranges[r].begin; k < ranges[r].end; ++k) {
-            const Real dx = qx - X[k];
-            const Real dy = qy - Y[k];
-            const Real dz = qz - Z[k];
+            const Real dx = q.x - X[k];
+            const Real dy = q.y - Y[k];
+            const Real dz = q.z - Z[k];
             const Real r2 = distanceSquared(dx, dy, dz);
-            if (r2 < support2_ && P[k] != self) {
+            if (r2 < support2_ && P[k] != q.self) {
                 call(f, P[k], dx, dy, dz, r2);
             }
         }
@@ -243,7 +236,7 @@ void NeighbourSearch::forEachNeighbour(Index i, F&& f) const {
     const Index c = fluid_.particleCell(i);
     const Index s = fluid_.particleSlot()[i];
     scan(fluid_, fluidRanges_.data() + std::size_t(c) * maxRanges, fluidRangeCount_[c],
-         fluid_.slotX()[s], fluid_.slotY()[s], fluid_.slotZ()[s], i, f);
+         Query{fluid_.slotX()[s], fluid_.slotY()[s], fluid_.slotZ()[s], i}, f);
 }
 
 template <class F>
@@ -254,7 +247,7 @@ void NeighbourSearch::forEachBoundaryNeighbour(Index i, F&& f) const {
     const Index c = fluid_.particleCell(i);
     const Index s = fluid_.particleSlot()[i];
     scan(boundary_, boundaryRanges_.data() + std::size_t(c) * maxRanges, boundaryRangeCount_[c],
-         fluid_.slotX()[s], fluid_.slotY()[s], fluid_.slotZ()[s], -1, f);
+         Query{fluid_.slotX()[s], fluid_.slotY()[s], fluid_.slotZ()[s], -1}, f);
 }
 
 template <class F>
@@ -264,7 +257,7 @@ void NeighbourSearch::forEachNeighbourOf(const Vec3& x, F&& f) const {
     }
     SlotRange ranges[maxRanges];
     const int n = fluid_.rangesAround(fluid_.coordOf(x.x(), x.y(), x.z()), ranges);
-    scan(fluid_, ranges, n, x.x(), x.y(), x.z(), -1, f);
+    scan(fluid_, ranges, n, Query{x.x(), x.y(), x.z(), -1}, f);
 }
 
 template <class F>
@@ -274,7 +267,7 @@ void NeighbourSearch::forEachBoundaryNeighbourOf(const Vec3& x, F&& f) const {
     }
     SlotRange ranges[maxRanges];
     const int n = boundary_.rangesAround(boundary_.coordOf(x.x(), x.y(), x.z()), ranges);
-    scan(boundary_, ranges, n, x.x(), x.y(), x.z(), -1, f);
+    scan(boundary_, ranges, n, Query{x.x(), x.y(), x.z(), -1}, f);
 }
 
 }  // namespace spindrift::sph
