@@ -5,6 +5,7 @@
 #include "core/Stopwatch.h"
 #include "solvers/FluidSystem.h"
 
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <sstream>
@@ -50,43 +51,29 @@ void DivergenceFreeSolver::prepare(const K& k, FluidSystem& system) {
     const Real w0 = k.W0();
     const Real floor = Real(0.25) * system.latticeGradientSum();
     const std::size_t n = fluid.size();
-    gradients_.resize(3 * system.search().fluidNeighbours().indices().size());
-    sumGrad_.resize(n);
-    wallGrad_.resize(n);
+    gradients_.resize(system.search().fluidNeighbours().indices().size(), n);
     wallRate_.resize(n);
     alpha_.resize(n);
     rate_.resize(n);
     q_.resize(n);
     kappaSum_.resize(n);
     excess_.resize(n);
-    Real* G = gradients_.data();
-    Real *SX = sumGrad_.x(), *SY = sumGrad_.y(), *SZ = sumGrad_.z();
-    Real *WX = wallGrad_.x(), *WY = wallGrad_.y(), *WZ = wallGrad_.z();
     parallelFor(0, system.size(), [&](std::int64_t i) {
         const Real ui = pv.UX[i], vi = pv.UY[i], wi = pv.UZ[i];
-        Real w = w0;                  // sum_j W_ij, j = i included
-        Real ax = 0, ay = 0, az = 0;  // sum_j m grad W_ij
-        Real sq = 0;                  // sum_j |m grad W_ij|^2
-        Real div = 0;                 // sum_j m (v_i - v_j) . grad W_ij
+        CachedPairGradients::Sums sums;
+        Real w = w0;   // sum_j W_ij, j = i included
+        Real div = 0;  // sum_j m (v_i - v_j) . grad W_ij
         pv.forFluid(i, [&](const NeighbourPair& ij) {
             const Index j = ij.j;
             const Real r = ij.r();
             w += k.W(r);
             const Real f = m * k.gradFactor(r);
             const Real gx = f * ij.dx, gy = f * ij.dy, gz = f * ij.dz;
-            Real* g = G + 3 * ij.slot;
-            g[0] = gx;
-            g[1] = gy;
-            g[2] = gz;
-            ax += gx;
-            ay += gy;
-            az += gz;
-            sq += gx * gx + gy * gy + gz * gz;
+            gradients_.addFluid(sums, ij.slot, gx, gy, gz);
             div += (ui - pv.UX[j]) * gx + (vi - pv.UY[j]) * gy + (wi - pv.UZ[j]) * gz;
         });
         Real density = m * w;
-        Real bx_ = 0, by_ = 0, bz_ = 0;  // sum_b psi_b grad W_ib
-        Real wall = 0;                   // sum_b psi_b v_b . grad W_ib
+        Real wall = 0;  // sum_b psi_b v_b . grad W_ib
         if (pv.coupled) {
             pv.forWalls(i, [&](const NeighbourPair& ib) {
                 const Index b = ib.j;
@@ -94,28 +81,15 @@ void DivergenceFreeSolver::prepare(const K& k, FluidSystem& system) {
                 density += pv.psi[b] * k.W(r);
                 const Real f = pv.psi[b] * k.gradFactor(r);
                 const Real gx = f * ib.dx, gy = f * ib.dy, gz = f * ib.dz;
-                bx_ += gx;
-                by_ += gy;
-                bz_ += gz;
+                CachedPairGradients::addWall(sums, gx, gy, gz);
                 wall += pv.BUX[b] * gx + pv.BUY[b] * gy + pv.BUZ[b] * gz;
             });
         }
-        const Real sx = ax + bx_, sy = ay + by_, sz = az + bz_;
-        SX[i] = sx;
-        SY[i] = sy;
-        SZ[i] = sz;
-        WX[i] = bx_;
-        WY[i] = by_;
-        WZ[i] = bz_;
         wallRate_[i] = wall;
         rho[i] = density;
-        // eq. (12) [BK17], the denominator at least a quarter of a full lattice's: it tends
-        // to zero for a particle whose neighbours crowd onto it (grad W vanishes at r = 0),
-        // while such a particle is compressed, and the correction would grow without bound.
-        const Real self = mirroredWallSelfTerm(sx, sy, sz, bx_, by_, bz_);
-        const Real denominator = std::max(self + sq, floor);
-        alpha_[i] = density / denominator;
-        rate_[i] = div + ui * bx_ + vi * by_ + wi * bz_ - wall;
+        // eq. (12) [BK17]
+        alpha_[i] = density / gradients_.store(i, sums, floor);
+        rate_[i] = div + ui * sums.bx + vi * sums.by + wi * sums.bz - wall;
     });
     prepared_ = true;
     preparedFor_ = &system;
@@ -129,20 +103,14 @@ void DivergenceFreeSolver::densityRates(const FluidSystem& system, Real dt) {
     const Real *UX = pv.UX, *UY = pv.UY, *UZ = pv.UZ;
     const auto& a = system.fluid().vector("a");
     const Real *AX = a.x(), *AY = a.y(), *AZ = a.z();
-    const Real* G = gradients_.data();
-    const Real *SX = sumGrad_.x(), *SY = sumGrad_.y(), *SZ = sumGrad_.z();
     // Predicted: the velocities v* + dt a_p of the density solve, formed on the fly.
     const Real h = Predicted ? dt : Real(0);
     parallelFor(0, system.size(), [&](std::int64_t i) {
         // D rho_i / Dt = sum_j m (v_i - v_j) . grad W_ij + sum_b psi_b (v_i - v_b) . grad
         // W_ib = v_i . sumGrad_i - sum_j v_j . m grad W_ij - wallRate_i.
-        Real sum = 0;
-        pv.forFluidSlots(i, [&](std::int64_t s, Index j) {
-            sum += (UX[j] + h * AX[j]) * G[3 * s] + (UY[j] + h * AY[j]) * G[3 * s + 1] +
-                   (UZ[j] + h * AZ[j]) * G[3 * s + 2];
-        });
-        rate_[i] = (UX[i] + h * AX[i]) * SX[i] + (UY[i] + h * AY[i]) * SY[i] +
-                   (UZ[i] + h * AZ[i]) * SZ[i] - sum - wallRate_[i];
+        rate_[i] = gradients_.divergence(pv, i, [&](Index j) {
+            return std::array<Real, 3>{UX[j] + h * AX[j], UY[j] + h * AY[j], UZ[j] + h * AZ[j]};
+        }) - wallRate_[i];
     });
 }
 
@@ -154,25 +122,15 @@ void DivergenceFreeSolver::correctVelocities(FluidSystem& system, Real dt) {
     auto& target = Predicted ? fluid.vector("a") : fluid.vector("U");
     Real *TX = target.x(), *TY = target.y(), *TZ = target.z();
     const PairView pv = system.pairs();
-    const Real* G = gradients_.data();
-    const Real* q = q_.data();
-    const Real *SX = sumGrad_.x(), *SY = sumGrad_.y(), *SZ = sumGrad_.z();
-    const Real *WX = wallGrad_.x(), *WY = wallGrad_.y(), *WZ = wallGrad_.z();
     const Real scale = Predicted ? Real(1) : dt;
     parallelFor(0, system.size(), [&](std::int64_t i) {
         // dv_i = -dt (sum_j m (q_i + q_j) grad W_ij + sum_b psi_b 2 q_i grad W_ib), q =
         // kappa / rho (eqs. 9 and 14 [BK17], the walls' term mirrored).
-        Real sx = 0, sy = 0, sz = 0;
-        pv.forFluidSlots(i, [&](std::int64_t s, Index j) {
-            const Real c = q[j];
-            sx += c * G[3 * s];
-            sy += c * G[3 * s + 1];
-            sz += c * G[3 * s + 2];
-        });
-        const Real qi = q[i];
-        TX[i] -= scale * (qi * (SX[i] + WX[i]) + sx);
-        TY[i] -= scale * (qi * (SY[i] + WY[i]) + sy);
-        TZ[i] -= scale * (qi * (SZ[i] + WZ[i]) + sz);
+        Real sx, sy, sz;
+        gradients_.pressureTerm(pv, i, q_.data(), sx, sy, sz);
+        TX[i] -= scale * sx;
+        TY[i] -= scale * sy;
+        TZ[i] -= scale * sz;
     });
 }
 

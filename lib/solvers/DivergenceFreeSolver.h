@@ -1,5 +1,6 @@
 #pragma once
 
+#include "solvers/CachedPairGradients.h"
 #include "solvers/DensityTolerance.h"
 #include "solvers/PressureSolver.h"
 #include "sph/VectorField.h"
@@ -115,15 +116,13 @@ private:
     int divergenceIterations_ = 0;
     double divergenceError_ = 0;
 
-    std::vector<Real> gradients_;  ///< m grad W_ij per fluid pair (CSR order), 3 each
-    sph::VectorField sumGrad_;     ///< sum_j m grad W_ij + sum_b psi_b grad W_ib, kg/m^4
-    sph::VectorField wallGrad_;    ///< sum_b psi_b grad W_ib, kg/m^4
-    std::vector<Real> wallRate_;   ///< sum_b psi_b v_b . grad W_ib, kg/m^3/s
-    std::vector<Real> alpha_;      ///< rho_i over the sums of eq. (12), m^5/kg
-    std::vector<Real> rate_;       ///< D rho / Dt of the current velocities, kg/m^3/s
-    std::vector<Real> q_;          ///< kappa_i / rho_i of the current correction
-    std::vector<Real> kappaSum_;   ///< summed kappa of the current solve
-    std::vector<Real> excess_;     ///< per particle error, kg/m^3 (or kg/m^3/s)
+    CachedPairGradients gradients_;  ///< of the current positions
+    std::vector<Real> wallRate_;     ///< sum_b psi_b v_b . grad W_ib, kg/m^3/s
+    std::vector<Real> alpha_;        ///< rho_i over the sums of eq. (12), m^5/kg
+    std::vector<Real> rate_;         ///< D rho / Dt of the current velocities, kg/m^3/s
+    std::vector<Real> q_;            ///< kappa_i / rho_i of the current correction
+    std::vector<Real> kappaSum_;     ///< summed kappa of the current solve
+    std::vector<Real> excess_;       ///< per particle error, kg/m^3 (or kg/m^3/s)
 };
 
 }  // namespace spindrift::solvers

@@ -5,6 +5,7 @@
 #include "core/Stopwatch.h"
 #include "solvers/FluidSystem.h"
 
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <sstream>
@@ -55,9 +56,7 @@ void ImplicitIncompressibleSolver::setUp(const K& k, FluidSystem& system, Real d
     const Real warm = settings_.warmStart ? Real(0.5) : Real(0);
     const Real floor = Real(0.25) * system.latticeGradientSum();
     const std::size_t n = fluid.size();
-    gradients_.resize(3 * system.search().fluidNeighbours().indices().size());
-    sumGrad_.resize(n);
-    wallGrad_.resize(n);
+    gradients_.resize(system.search().fluidNeighbours().indices().size(), n);
     D_.resize(n);
     aii_.resize(n);
     rhoAdv_.resize(n);
@@ -66,59 +65,35 @@ void ImplicitIncompressibleSolver::setUp(const K& k, FluidSystem& system, Real d
     pNext_.resize(n);
     wpNext_.resize(n);
     excess_.resize(n);
-    Real* G = gradients_.data();
-    Real *SX = sumGrad_.x(), *SY = sumGrad_.y(), *SZ = sumGrad_.z();
-    Real *WX = wallGrad_.x(), *WY = wallGrad_.y(), *WZ = wallGrad_.z();
     parallelFor(0, system.size(), [&](std::int64_t i) {
         // v_adv = v + dt a_nonp, formed on the fly rather than stored.
         const Real ui = UX[i] + dt * AX[i], vi = UY[i] + dt * AY[i], wi = UZ[i] + dt * AZ[i];
-        Real ax = 0, ay = 0, az = 0;  // sum_j m grad W_ij
-        Real sq = 0;                  // sum_j |m grad W_ij|^2
-        Real div = 0;                 // sum_j m (v_i - v_j) . grad W_ij
+        CachedPairGradients::Sums sums;
+        Real div = 0;  // sum_j m (v_i - v_j) . grad W_ij
         pv.forFluidGradients(i, k, [&](const NeighbourPair& ij, Real gradient) {
             const Index j = ij.j;
             const Real f = m * gradient;
             const Real gx = f * ij.dx, gy = f * ij.dy, gz = f * ij.dz;
-            Real* g = G + 3 * ij.slot;
-            g[0] = gx;
-            g[1] = gy;
-            g[2] = gz;
-            ax += gx;
-            ay += gy;
-            az += gz;
-            sq += gx * gx + gy * gy + gz * gz;
+            gradients_.addFluid(sums, ij.slot, gx, gy, gz);
             div += (ui - UX[j] - dt * AX[j]) * gx + (vi - UY[j] - dt * AY[j]) * gy +
                    (wi - UZ[j] - dt * AZ[j]) * gz;
         });
-        Real bx_ = 0, by_ = 0, bz_ = 0;  // sum_b psi_b grad W_ib
         if (pv.coupled) {
             pv.forWallGradients(i, k, [&](const NeighbourPair& ib, Real gradient) {
                 const Index b = ib.j;
                 const Real f = pv.psi[b] * gradient;
                 const Real gx = f * ib.dx, gy = f * ib.dy, gz = f * ib.dz;
-                bx_ += gx;
-                by_ += gy;
-                bz_ += gz;
+                CachedPairGradients::addWall(sums, gx, gy, gz);
                 div += (ui - pv.BUX[b]) * gx + (vi - pv.BUY[b]) * gy + (wi - pv.BUZ[b]) * gz;
             });
         }
         const Real ri = rho[i];
         const Real wi2 = dt2 / (ri * ri);
-        const Real sx = ax + bx_, sy = ay + by_, sz = az + bz_;
-        SX[i] = sx;
-        SY[i] = sy;
-        SZ[i] = sz;
-        WX[i] = bx_;
-        WY[i] = by_;
-        WZ[i] = bz_;
         // a_ii = sum_j m (d_ii - d_ji) . grad W_ij + sum_b psi_b d_ii . grad W_ib with
         // d_ii = -dt^2 / rho_i^2 (A + 2B), d_ji = dt^2 m / rho_i^2 grad W_ij (IISPH eq. 12),
-        // at least its one-sided value (see the top of this file). Bounded away from zero by
-        // a quarter of a full lattice's value: it tends to zero for a particle whose
-        // neighbours crowd onto it (grad W vanishes at r = 0), and the Jacobi update
-        // divides by it.
-        const Real self = mirroredWallSelfTerm(sx, sy, sz, bx_, by_, bz_);
-        aii_[i] = -wi2 * std::max(self + sq, floor);
+        // at least its one-sided value (see the top of this file), bounded away from zero
+        // for the Jacobi update that divides by it.
+        aii_[i] = -wi2 * gradients_.store(i, sums, floor);
         rhoAdv_[i] = ri + dt * div;
         w_[i] = wi2;
         const Real p0 = warm * p[i];
@@ -129,34 +104,22 @@ void ImplicitIncompressibleSolver::setUp(const K& k, FluidSystem& system, Real d
 
 void ImplicitIncompressibleSolver::displacements(const FluidSystem& system) {
     const PairView pv = system.pairs();
-    const Real* G = gradients_.data();
-    const Real* wp = wp_.data();
-    const Real *SX = sumGrad_.x(), *SY = sumGrad_.y(), *SZ = sumGrad_.z();
-    const Real *WX = wallGrad_.x(), *WY = wallGrad_.y(), *WZ = wallGrad_.z();
     Real *OX = D_.x(), *OY = D_.y(), *OZ = D_.z();
     parallelFor(0, system.size(), [&](std::int64_t i) {
         // D_i = d_ii p_i + sum_j d_ij p_j = -(w_i p_i (A + 2B)_i + sum_j w_j p_j m grad
         // W_ij) with w = dt^2 / rho^2 (IISPH eq. 9), the walls' term mirrored.
-        Real sx = 0, sy = 0, sz = 0;
-        pv.forFluidSlots(i, [&](std::int64_t s, Index j) {
-            const Real c = wp[j];
-            sx += c * G[3 * s];
-            sy += c * G[3 * s + 1];
-            sz += c * G[3 * s + 2];
-        });
-        const Real c = wp[i];
-        OX[i] = -(c * (SX[i] + WX[i]) + sx);
-        OY[i] = -(c * (SY[i] + WY[i]) + sy);
-        OZ[i] = -(c * (SZ[i] + WZ[i]) + sz);
+        Real sx, sy, sz;
+        gradients_.pressureTerm(pv, i, wp_.data(), sx, sy, sz);
+        OX[i] = -sx;
+        OY[i] = -sy;
+        OZ[i] = -sz;
     });
 }
 
 void ImplicitIncompressibleSolver::densitiesAndPressures(const FluidSystem& system) {
     const PairView pv = system.pairs();
-    const Real* G = gradients_.data();
     const Real* p = system.fluid().scalar("p").data();
     const Real *OX = D_.x(), *OY = D_.y(), *OZ = D_.z();
-    const Real *SX = sumGrad_.x(), *SY = sumGrad_.y(), *SZ = sumGrad_.z();
     const Real rho0 = system.restDensity();
     const Real omega = static_cast<Real>(settings_.omega);
     const bool clamp = settings_.clampPressure;
@@ -164,11 +127,9 @@ void ImplicitIncompressibleSolver::densitiesAndPressures(const FluidSystem& syst
         // rho_i = rho_adv,i + sum_j m (D_i - D_j) . grad W_ij + sum_b psi_b D_i . grad W_ib:
         // the continuity equation with the pressure displacements (a_ii p_i + sum_i of
         // IISPH eq. 13 in one expression).
-        Real sum = 0;
-        pv.forFluidSlots(i, [&](std::int64_t s, Index j) {
-            sum += OX[j] * G[3 * s] + OY[j] * G[3 * s + 1] + OZ[j] * G[3 * s + 2];
+        const Real rhoNew = rhoAdv_[i] + gradients_.divergence(pv, i, [&](Index j) {
+            return std::array<Real, 3>{OX[j], OY[j], OZ[j]};
         });
-        const Real rhoNew = rhoAdv_[i] + OX[i] * SX[i] + OY[i] * SY[i] + OZ[i] * SZ[i] - sum;
         const Real residual = rho0 - rhoNew;
         excess_[i] = clamp ? std::max(-residual, Real(0)) : std::abs(residual);
         const Real aii = aii_[i];
@@ -185,12 +146,7 @@ void ImplicitIncompressibleSolver::densitiesAndPressures(const FluidSystem& syst
 
 PressureStats ImplicitIncompressibleSolver::step(FluidSystem& system, Real dt) {
     PressureStats stats;
-    stats.neighbourSearchTime = system.updateNeighbours();
-    auto& fluid = system.fluid();
-    auto& rho = fluid.scalar("rho");
-    auto& p = fluid.scalar("p");
-    auto& a = fluid.vector("a");
-    system.computeDensities(rho);
+    auto [rho, p, a] = system.beginDensityStep(stats.neighbourSearchTime);
     system.computeNonPressureAccelerations(rho, a);
 
     const auto t0 = std::chrono::steady_clock::now();

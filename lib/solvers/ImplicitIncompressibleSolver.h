@@ -1,5 +1,6 @@
 #pragma once
 
+#include "solvers/CachedPairGradients.h"
 #include "solvers/DensityTolerance.h"
 #include "solvers/PressureSolver.h"
 #include "sph/VectorField.h"
@@ -94,19 +95,16 @@ private:
     void densitiesAndPressures(const FluidSystem& system);
 
     Settings settings_;
-    // Per fluid pair (the CSR order of the fluid lists): m grad W_ij, 3 floats each.
-    std::vector<Real> gradients_;
+    CachedPairGradients gradients_;  ///< of the current step's positions
     // Per fluid particle.
-    sph::VectorField sumGrad_;   ///< sum_j m grad W_ij + sum_b psi_b grad W_ib, kg/m^4
-    sph::VectorField wallGrad_;  ///< sum_b psi_b grad W_ib, kg/m^4
-    sph::VectorField D_;         ///< dt^2 a_p of the current pressures, m
-    std::vector<Real> aii_;      ///< a_ii, (kg/m^3)/Pa
-    std::vector<Real> rhoAdv_;   ///< kg/m^3
-    std::vector<Real> w_;        ///< dt^2 / rho_i^2
-    std::vector<Real> wp_;       ///< w_i p_i of the current pressures
-    std::vector<Real> pNext_;    ///< the next Jacobi iterate, Pa
-    std::vector<Real> wpNext_;   ///< w_i of it
-    std::vector<Real> excess_;   ///< per particle density error, kg/m^3
+    sph::VectorField D_;        ///< dt^2 a_p of the current pressures, m
+    std::vector<Real> aii_;     ///< a_ii, (kg/m^3)/Pa
+    std::vector<Real> rhoAdv_;  ///< kg/m^3
+    std::vector<Real> w_;       ///< dt^2 / rho_i^2
+    std::vector<Real> wp_;      ///< w_i p_i of the current pressures
+    std::vector<Real> pNext_;   ///< the next Jacobi iterate, Pa
+    std::vector<Real> wpNext_;  ///< w_i of it
+    std::vector<Real> excess_;  ///< per particle density error, kg/m^3
 };
 
 }  // namespace spindrift::solvers
