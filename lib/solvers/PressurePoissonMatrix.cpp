@@ -65,9 +65,62 @@ std::int64_t blockStart(const std::vector<std::int64_t>& offsets, Index i, int p
     return per * (offsets[static_cast<std::size_t>(i)] + i);
 }
 
-void allocate(PressurePoissonMatrix::Matrix& m, Index rows, Index cols, std::int64_t nonZeros) {
-    m.resize(rows, cols);
-    m.resizeNonZeros(static_cast<Index>(nonZeros));
+// Calls put(col, e) for the members of {i} u N(i) in ascending column order, e the pair of
+// a neighbour and nullptr for the diagonal, which goes where it sorts among the neighbours
+// (`row` is sorted by index).
+template <class Put>
+void forRowInOrder(Index i, const std::vector<Pair>& row, Put&& put) {
+    bool placed = false;
+    for (const Pair& e : row) {
+        if (!placed && e.j > i) {
+            put(i, nullptr);
+            placed = true;
+        }
+        put(e.j, &e);
+    }
+    if (!placed) {
+        put(i, nullptr);
+    }
+}
+
+// The frame the three matrices share: `rowsPer` rows per particle, `per` entries per
+// member of {i} u N(i) in each particle's block, `cols` columns. fill(i, row, wall, outer,
+// inner, value) writes particle i's block, rows and entries from blockStart(offsets, i, per),
+// in parallel over particles, with the kernel's terms in `row` and `wall`.
+template <class Fill>
+PressurePoissonMatrix::Matrix assemble(
+    const FluidSystem& system, Index rowsPer, Index cols, int per, Fill&& fill) {
+    const Index n = system.size();
+    const auto& offsets = system.search().fluidNeighbours().offsets();
+    const std::int64_t nonZeros = n == 0 ? 0 : blockStart(offsets, n, per);
+    PressurePoissonMatrix::Matrix M;
+    M.resize(rowsPer * n, cols);
+    M.resizeNonZeros(static_cast<Index>(nonZeros));
+    int* outer = M.outerIndexPtr();
+    int* inner = M.innerIndexPtr();
+    double* value = M.valuePtr();
+    std::visit(
+        [&](const auto& k) {
+            RowScratch scratch;
+            parallelFor(0, n, [&](std::int64_t i64) {
+                const auto i = static_cast<Index>(i64);
+                Vec3 wall;
+                const std::vector<Pair>& row = scratch.row(k, system, i, wall);
+                fill(i, row, wall, outer, inner, value);
+            });
+        },
+        system.kernel());
+    outer[rowsPer * n] = static_cast<int>(nonZeros);
+    return M;
+}
+
+// sum_j m grad W_ij over a sorted row, in double.
+Vec3d fluidGradientSum(const std::vector<Pair>& row) {
+    Vec3d sum = Vec3d::Zero();
+    for (const Pair& e : row) {
+        sum += Vec3d(e.gx, e.gy, e.gz);
+    }
+    return sum;
 }
 
 }  // namespace
@@ -76,103 +129,54 @@ PressurePoissonMatrix::Matrix PressurePoissonMatrix::gradient(const FluidSystem&
                                                               const std::vector<Real>& rho,
                                                               double dt,
                                                               double wallFactor) {
-    const Index n = system.size();
     const auto& offsets = system.search().fluidNeighbours().offsets();
-    Matrix G;
-    allocate(G, 3 * n, n, n == 0 ? 0 : blockStart(offsets, n, 3));
-    int* outer = G.outerIndexPtr();
-    int* inner = G.innerIndexPtr();
-    double* value = G.valuePtr();
     const double m = system.mass();
     const double dt2 = dt * dt;
-    std::visit(
-        [&](const auto& k) {
-            RowScratch scratch;
-            parallelFor(0, n, [&](std::int64_t i64) {
-                const auto i = static_cast<Index>(i64);
-                Vec3 wall;
-                const std::vector<Pair>& row = scratch.row(k, system, i, wall);
-                const auto width = static_cast<std::int64_t>(row.size()) + 1;
-                const double qi = dt2 / (double(rho[i]) * rho[i]);
-                Vec3d fluidSum = Vec3d::Zero();
-                for (const Pair& e : row) {
-                    fluidSum += Vec3d(e.gx, e.gy, e.gz);
-                }
-                // a_p,i = -sum_j m (p_i/rho_i^2 + p_j/rho_j^2) grad W_ij - c (p_i/rho_i^2)
-                // sum_b psi_b grad W_ib, times dt^2 (c = wallFactor).
-                const Vec3d diagonal = -qi * (m * fluidSum + wallFactor * wall.cast<double>());
-                for (int c = 0; c < 3; ++c) {
-                    std::int64_t at = blockStart(offsets, i, 3) + c * width;
-                    outer[3 * i + c] = static_cast<int>(at);
-                    bool placed = false;
-                    for (const Pair& e : row) {
-                        if (!placed && e.j > i) {
-                            inner[at] = i;
-                            value[at++] = diagonal[c];
-                            placed = true;
+    return assemble(system, 3, system.size(), 3,
+                    [&](Index i, const std::vector<Pair>& row, const Vec3& wall, int* outer,
+                        int* inner, double* value) {
+                        const auto width = static_cast<std::int64_t>(row.size()) + 1;
+                        const double qi = dt2 / (double(rho[i]) * rho[i]);
+                        // a_p,i = -sum_j m (p_i/rho_i^2 + p_j/rho_j^2) grad W_ij - c
+                        // (p_i/rho_i^2) sum_b psi_b grad W_ib, times dt^2 (c = wallFactor).
+                        const Vec3d diagonal =
+                            -qi * (m * fluidGradientSum(row) + wallFactor * wall.cast<double>());
+                        for (int c = 0; c < 3; ++c) {
+                            std::int64_t at = blockStart(offsets, i, 3) + c * width;
+                            outer[3 * i + c] = static_cast<int>(at);
+                            forRowInOrder(i, row, [&](Index col, const Pair* e) {
+                                inner[at] = col;
+                                if (e == nullptr) {
+                                    value[at++] = diagonal[c];
+                                    return;
+                                }
+                                const double g = c == 0 ? e->gx : (c == 1 ? e->gy : e->gz);
+                                value[at++] = -dt2 * m / (double(rho[col]) * rho[col]) * g;
+                            });
                         }
-                        const double g = c == 0 ? e.gx : (c == 1 ? e.gy : e.gz);
-                        inner[at] = e.j;
-                        value[at++] = -dt2 * m / (double(rho[e.j]) * rho[e.j]) * g;
-                    }
-                    if (!placed) {
-                        inner[at] = i;
-                        value[at] = diagonal[c];
-                    }
-                }
-            });
-        },
-        system.kernel());
-    outer[3 * n] = static_cast<int>(n == 0 ? 0 : blockStart(offsets, n, 3));
-    return G;
+                    });
 }
 
 PressurePoissonMatrix::Matrix PressurePoissonMatrix::divergence(const FluidSystem& system) {
-    const Index n = system.size();
     const auto& offsets = system.search().fluidNeighbours().offsets();
-    Matrix D;
-    allocate(D, n, 3 * n, n == 0 ? 0 : blockStart(offsets, n, 3));
-    int* outer = D.outerIndexPtr();
-    int* inner = D.innerIndexPtr();
-    double* value = D.valuePtr();
     const double m = system.mass();
-    std::visit(
-        [&](const auto& k) {
-            RowScratch scratch;
-            parallelFor(0, n, [&](std::int64_t i64) {
-                const auto i = static_cast<Index>(i64);
-                Vec3 wall;
-                const std::vector<Pair>& row = scratch.row(k, system, i, wall);
-                Vec3d fluidSum = Vec3d::Zero();
-                for (const Pair& e : row) {
-                    fluidSum += Vec3d(e.gx, e.gy, e.gz);
-                }
-                // drho_i = sum_j m (dx_i - dx_j) . grad W_ij + sum_b psi_b dx_i . grad W_ib.
-                const Vec3d diagonal = m * fluidSum + wall.cast<double>();
-                std::int64_t at = blockStart(offsets, i, 3);
-                outer[i] = static_cast<int>(at);
-                const auto put = [&](Index col, const Vec3d& v) {
-                    for (int c = 0; c < 3; ++c) {
-                        inner[at] = 3 * col + c;
-                        value[at++] = v[c];
-                    }
-                };
-                bool placed = false;
-                for (const Pair& e : row) {
-                    if (!placed && e.j > i) {
-                        put(i, diagonal);
-                        placed = true;
-                    }
-                    put(e.j, -m * Vec3d(e.gx, e.gy, e.gz));
-                }
-                if (!placed) {
-                    put(i, diagonal);
-                }
-            });
-        },
-        system.kernel());
-    outer[n] = static_cast<int>(n == 0 ? 0 : blockStart(offsets, n, 3));
-    return D;
+    return assemble(system, 1, 3 * system.size(), 3,
+                    [&](Index i, const std::vector<Pair>& row, const Vec3& wall, int* outer,
+                        int* inner, double* value) {
+                        // drho_i = sum_j m (dx_i - dx_j) . grad W_ij + sum_b psi_b dx_i .
+                        // grad W_ib.
+                        const Vec3d diagonal = m * fluidGradientSum(row) + wall.cast<double>();
+                        std::int64_t at = blockStart(offsets, i, 3);
+                        outer[i] = static_cast<int>(at);
+                        forRowInOrder(i, row, [&](Index col, const Pair* e) {
+                            const Vec3d v =
+                                e == nullptr ? diagonal : Vec3d(-m * Vec3d(e->gx, e->gy, e->gz));
+                            for (int c = 0; c < 3; ++c) {
+                                inner[at] = 3 * col + c;
+                                value[at++] = v[c];
+                            }
+                        });
+                    });
 }
 
 PressurePoissonMatrix::Matrix PressurePoissonMatrix::iisph(const FluidSystem& system,
@@ -195,44 +199,22 @@ PressurePoissonMatrix::Matrix PressurePoissonMatrix::brookshaw(const FluidSystem
     for (Index i = 0; i < n; ++i) {
         volume[i] = m / rho[i];
     }
-    Matrix A;
-    allocate(A, n, n, n == 0 ? 0 : blockStart(offsets, n, 1));
-    int* outer = A.outerIndexPtr();
-    int* inner = A.innerIndexPtr();
-    double* value = A.valuePtr();
     const double dt2 = dt * dt;
-    std::visit(
-        [&](const auto& k) {
-            RowScratch scratch;
-            parallelFor(0, n, [&](std::int64_t i64) {
-                const auto i = static_cast<Index>(i64);
-                Vec3 wall;
-                const std::vector<Pair>& row = scratch.row(k, system, i, wall);
-                double diagonal = 0;
-                for (const Pair& e : row) {
-                    diagonal += 2 * volume[e.j] * e.laplace;
-                }
-                std::int64_t at = blockStart(offsets, i, 1);
-                outer[i] = static_cast<int>(at);
-                bool placed = false;
-                for (const Pair& e : row) {
-                    if (!placed && e.j > i) {
-                        inner[at] = i;
-                        value[at++] = dt2 * diagonal;
-                        placed = true;
-                    }
-                    inner[at] = e.j;
-                    value[at++] = -dt2 * 2 * volume[e.j] * e.laplace;
-                }
-                if (!placed) {
-                    inner[at] = i;
-                    value[at] = dt2 * diagonal;
-                }
-            });
-        },
-        system.kernel());
-    outer[n] = static_cast<int>(n == 0 ? 0 : blockStart(offsets, n, 1));
-    return A;
+    return assemble(system, 1, n, 1,
+                    [&](Index i, const std::vector<Pair>& row, const Vec3&, int* outer, int* inner,
+                        double* value) {
+                        double diagonal = 0;
+                        for (const Pair& e : row) {
+                            diagonal += 2 * volume[e.j] * e.laplace;
+                        }
+                        std::int64_t at = blockStart(offsets, i, 1);
+                        outer[i] = static_cast<int>(at);
+                        forRowInOrder(i, row, [&](Index col, const Pair* e) {
+                            inner[at] = col;
+                            value[at++] =
+                                e == nullptr ? dt2 * diagonal : -dt2 * 2 * volume[col] * e->laplace;
+                        });
+                    });
 }
 
 }  // namespace spindrift::solvers
