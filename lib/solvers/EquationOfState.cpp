@@ -3,6 +3,7 @@
 #include "core/Parallel.h"
 
 #include <cmath>
+#include <sstream>
 
 namespace spindrift::solvers {
 
@@ -53,11 +54,23 @@ Real TaitEquationOfState::soundSpeed() const {
     return std::sqrt(k_ * gamma_ / restDensity());
 }
 
-LinearEquationOfState::LinearEquationOfState(Real restDensity, Real k, bool clampNegative)
-    : EquationOfState(restDensity, clampNegative), k_(k) {}
+std::string TaitEquationOfState::describeStiffness() const {
+    std::ostringstream s;
+    s << "k = " << k_ << " Pa, gamma = " << gamma_;
+    return s.str();
+}
+
+LinearEquationOfState::LinearEquationOfState(Real restDensity,
+                                             Real k,
+                                             bool clampNegative,
+                                             Form form)
+    : EquationOfState(restDensity, clampNegative)
+    , k_(k)
+    , form_(form)
+    , slope_(form == Form::absolute ? k : k / restDensity) {}
 
 Real LinearEquationOfState::pressure(Real rho) const {
-    return clamped(k_ * (rho - restDensity()));
+    return clamped(slope_ * (rho - restDensity()));
 }
 
 void LinearEquationOfState::pressures(std::span<const Real> rho, std::span<Real> p) const {
@@ -65,22 +78,13 @@ void LinearEquationOfState::pressures(std::span<const Real> rho, std::span<Real>
 }
 
 Real LinearEquationOfState::soundSpeed() const {
-    return std::sqrt(k_);
+    return std::sqrt(slope_);
 }
 
-RatioEquationOfState::RatioEquationOfState(Real restDensity, Real k, bool clampNegative)
-    : EquationOfState(restDensity, clampNegative), k_(k) {}
-
-Real RatioEquationOfState::pressure(Real rho) const {
-    return clamped(k_ * (rho / restDensity() - Real(1)));
-}
-
-void RatioEquationOfState::pressures(std::span<const Real> rho, std::span<Real> p) const {
-    mapPressures(rho, p, [this](Real r) { return pressure(r); });
-}
-
-Real RatioEquationOfState::soundSpeed() const {
-    return std::sqrt(k_ / restDensity());
+std::string LinearEquationOfState::describeStiffness() const {
+    std::ostringstream s;
+    s << "k = " << k_ << (form_ == Form::absolute ? " m^2/s^2" : " Pa");
+    return s.str();
 }
 
 }  // namespace spindrift::solvers

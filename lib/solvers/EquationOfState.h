@@ -34,6 +34,8 @@ public:
 
     /// The keyword that selects this model in `system/sphSolution`.
     virtual std::string type() const = 0;
+    /// Its stiffness parameters with units, for the log ("k = 1e5 Pa, gamma = 7").
+    virtual std::string describeStiffness() const = 0;
 
     Real restDensity() const { return rho0_; }
     bool clampsNegative() const { return clamp_; }
@@ -58,6 +60,7 @@ public:
     /// c = sqrt(k gamma / rho0).
     Real soundSpeed() const override;
     std::string type() const override { return "tait"; }
+    std::string describeStiffness() const override;
 
     Real stiffness() const { return k_; }
     Real exponent() const { return gamma_; }
@@ -68,40 +71,30 @@ private:
     int integerGamma_;  ///< gamma when it is a small whole number (repeated products), else 0
 };
 
-/// The ideal-gas-like linear law `p = k (rho - rho0)` (Desbrun and Gascuel 1996; Müller et
-/// al. 2003), stiffness k in m^2/s^2 (a squared sound speed). Keyword `linear`.
+/// The two linear laws, one slope apart: `linear`, p = k (rho - rho0) (the ideal-gas-like law
+/// of Desbrun and Gascuel 1996 and Mueller et al. 2003, k in m^2/s^2, a squared sound speed),
+/// and `linearRatio`, p = k (rho / rho0 - 1) (Tait's equation with gamma = 1, so that k keeps
+/// Tait's units, Pa, and meaning).
 class LinearEquationOfState final : public EquationOfState {
 public:
-    LinearEquationOfState(Real restDensity, Real k, bool clampNegative);
+    enum class Form { absolute, ratio };
+
+    LinearEquationOfState(Real restDensity, Real k, bool clampNegative, Form form = Form::absolute);
 
     Real pressure(Real rho) const override;
     void pressures(std::span<const Real> rho, std::span<Real> p) const override;
-    /// c = sqrt(k).
+    /// c = sqrt(dp / drho) = sqrt(k) or sqrt(k / rho0).
     Real soundSpeed() const override;
-    std::string type() const override { return "linear"; }
+    std::string type() const override { return form_ == Form::absolute ? "linear" : "linearRatio"; }
+    std::string describeStiffness() const override;
 
+    /// k as given, in m^2/s^2 (absolute) or Pa (ratio).
     Real stiffness() const { return k_; }
 
 private:
     Real k_;
-};
-
-/// The relative linear law `p = k (rho / rho0 - 1)`, stiffness k in Pa: Tait's equation with
-/// gamma = 1, so that k keeps the same units and meaning as Tait's. Keyword `linearRatio`.
-class RatioEquationOfState final : public EquationOfState {
-public:
-    RatioEquationOfState(Real restDensity, Real k, bool clampNegative);
-
-    Real pressure(Real rho) const override;
-    void pressures(std::span<const Real> rho, std::span<Real> p) const override;
-    /// c = sqrt(k / rho0).
-    Real soundSpeed() const override;
-    std::string type() const override { return "linearRatio"; }
-
-    Real stiffness() const { return k_; }
-
-private:
-    Real k_;
+    Form form_;
+    Real slope_;  ///< dp / drho, m^2/s^2
 };
 
 }  // namespace spindrift::solvers

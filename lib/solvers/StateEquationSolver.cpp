@@ -43,10 +43,10 @@ std::unique_ptr<EquationOfState> StateEquationSolver::readEquationOfState(const 
     if (type == Type::tait) {
         return std::make_unique<TaitEquationOfState>(r0, kr, static_cast<Real>(gamma), clamp);
     }
-    if (type == Type::linear) {
-        return std::make_unique<LinearEquationOfState>(r0, kr, clamp);
-    }
-    return std::make_unique<RatioEquationOfState>(r0, kr, clamp);
+    return std::make_unique<LinearEquationOfState>(r0, kr, clamp,
+                                                   type == Type::linear
+                                                       ? LinearEquationOfState::Form::absolute
+                                                       : LinearEquationOfState::Form::ratio);
 }
 
 StateEquationSolver::StateEquationSolver(std::unique_ptr<EquationOfState> eos,
@@ -68,12 +68,8 @@ StateEquationSolver::StateEquationSolver(const Dictionary& dict, const FluidSyst
 
 PressureStats StateEquationSolver::step(FluidSystem& system, Real dt) {
     PressureStats stats;
-    stats.neighbourSearchTime = system.updateNeighbours();
+    auto [rho, p, a] = system.beginDensityStep(stats.neighbourSearchTime);
     auto& fluid = system.fluid();
-    auto& rho = fluid.scalar("rho");
-    auto& p = fluid.scalar("p");
-    auto& a = fluid.vector("a");
-    system.computeDensities(rho);
 
     if (!splitting_) {
         // Algorithm 1: p from the current density, all forces at once.
@@ -121,13 +117,7 @@ std::string StateEquationSolver::describe() const {
     std::ostringstream s;
     s << "SESPH (" << (splitting_ ? "Algorithm 2, splitting" : "Algorithm 1") << "), "
       << eos_->type() << " equation of state";
-    if (const auto* t = dynamic_cast<const TaitEquationOfState*>(eos_.get())) {
-        s << " k = " << t->stiffness() << " Pa, gamma = " << t->exponent();
-    } else if (const auto* l = dynamic_cast<const LinearEquationOfState*>(eos_.get())) {
-        s << " k = " << l->stiffness() << " m^2/s^2";
-    } else if (const auto* r = dynamic_cast<const RatioEquationOfState*>(eos_.get())) {
-        s << " k = " << r->stiffness() << " Pa";
-    }
+    s << " " << eos_->describeStiffness();
     s << ", speed of sound " << eos_->soundSpeed() << " m/s";
     return s.str();
 }

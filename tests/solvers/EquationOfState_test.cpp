@@ -31,7 +31,7 @@ TEST(EquationOfState, TaitNonIntegerExponentUsesPow) {
 TEST(EquationOfState, LinearLaws) {
     const LinearEquationOfState lin(1000, 50, false);
     EXPECT_NEAR(lin.pressure(1010), 50 * 10, kRel * 500);
-    const RatioEquationOfState ratio(1000, 2e5, false);
+    const LinearEquationOfState ratio(1000, 2e5, false, LinearEquationOfState::Form::ratio);
     EXPECT_NEAR(ratio.pressure(1010), 2e5 * 0.01, kRel * 2e5);
     // k(rho/rho0 - 1) is Tait with gamma 1.
     const TaitEquationOfState tait1(1000, 2e5, 1, false);
@@ -51,7 +51,7 @@ TEST(EquationOfState, ClampingRemovesTension) {
 TEST(EquationOfState, SoundSpeedIsSqrtOfDpDrhoAtRest) {
     const TaitEquationOfState tait(1000, 1e5, 7, false);
     const LinearEquationOfState lin(1000, 400, false);
-    const RatioEquationOfState ratio(1000, 4e5, false);
+    const LinearEquationOfState ratio(1000, 4e5, false, LinearEquationOfState::Form::ratio);
     for (const EquationOfState* eos :
          std::initializer_list<const EquationOfState*>{&tait, &lin, &ratio}) {
         // Central difference of p at rho0 with a 0.1 kg/m^3 step: truncation O(step^2)
