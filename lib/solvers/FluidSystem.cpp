@@ -194,6 +194,13 @@ double FluidSystem::updateNeighbours() {
     return secondsSince(start);
 }
 
+FluidSystem::StepFields FluidSystem::beginDensityStep(double& searchSeconds) {
+    searchSeconds = updateNeighbours();
+    StepFields fields{fluid_.scalar("rho"), fluid_.scalar("p"), fluid_.vector("a")};
+    computeDensities(fields.rho);
+    return fields;
+}
+
 double FluidSystem::refreshNeighbours() {
     const auto start = std::chrono::steady_clock::now();
     search_.update(fluid_.positions());
@@ -276,18 +283,14 @@ void FluidSystem::accelerations(const K& k,
         if constexpr (WithPressure) {
             qi = q[i];
         }
-        if (nuFluid > 0 || WithPressure) {
-            // Per pair one kernel gradient serves viscosity (eq. 8) and pressure (eq. 6).
+        // sum over a list of pairs of c(pair) grad W: one kernel gradient per pair serves
+        // viscosity (eq. 8) and pressure (eq. 6); v_ij . x_ij / (r^2 + eps) is the viscous
+        // part's velocity factor.
+        const auto addGradientSum = [&](const auto& forPairs, const auto& coefficient) {
             Real sx = 0, sy = 0, sz = 0;
-            pv.forFluid(i, [&](const NeighbourPair& ij) {
-                const Index j = ij.j;
-                const Real vx = ui - pv.UX[j], vy = vi - pv.UY[j], vz = wi - pv.UZ[j];
-                Real f =
-                    nuFluid * (m / rho[j]) * (vx * ij.dx + vy * ij.dy + vz * ij.dz) / (ij.r2 + eps);
-                if constexpr (WithPressure) {
-                    f -= m * (qi + q[j]);
-                }
-                f *= k.gradFactor(ij.r());
+            forPairs([&](const NeighbourPair& ij, Real vx, Real vy, Real vz) {
+                const Real viscous = (vx * ij.dx + vy * ij.dy + vz * ij.dz) / (ij.r2 + eps);
+                const Real f = coefficient(ij, viscous) * k.gradFactor(ij.r());
                 sx += f * ij.dx;
                 sy += f * ij.dy;
                 sz += f * ij.dz;
@@ -295,27 +298,36 @@ void FluidSystem::accelerations(const K& k,
             ax += sx;
             ay += sy;
             az += sz;
+        };
+        if (nuFluid > 0 || WithPressure) {
+            const auto fluidPairs = [&](const auto& f) {
+                pv.forFluid(i, [&](const NeighbourPair& ij) {
+                    f(ij, ui - pv.UX[ij.j], vi - pv.UY[ij.j], wi - pv.UZ[ij.j]);
+                });
+            };
+            addGradientSum(fluidPairs, [&](const NeighbourPair& ij, Real viscous) {
+                Real c = nuFluid * (m / rho[ij.j]) * viscous;
+                if constexpr (WithPressure) {
+                    c -= m * (qi + q[ij.j]);
+                }
+                return c;
+            });
         }
         if (friction || (WithPressure && coupled && qi != 0)) {
             // Walls: friction towards their velocity, and the mirrored pressure (p_b = p_i,
             // rho_b = rho_i: both terms of the symmetric sum are p_i / rho_i^2).
-            Real sx = 0, sy = 0, sz = 0;
-            pv.forWalls(i, [&](const NeighbourPair& ib) {
-                const Index b = ib.j;
-                const Real vx = ui - pv.BUX[b], vy = vi - pv.BUY[b], vz = wi - pv.BUZ[b];
-                Real f =
-                    nuWall * pv.volume[b] * (vx * ib.dx + vy * ib.dy + vz * ib.dz) / (ib.r2 + eps);
+            const auto wallPairs = [&](const auto& f) {
+                pv.forWalls(i, [&](const NeighbourPair& ib) {
+                    f(ib, ui - pv.BUX[ib.j], vi - pv.BUY[ib.j], wi - pv.BUZ[ib.j]);
+                });
+            };
+            addGradientSum(wallPairs, [&](const NeighbourPair& ib, Real viscous) {
+                Real c = nuWall * pv.volume[ib.j] * viscous;
                 if constexpr (WithPressure) {
-                    f -= 2 * qi * pv.psi[b];
+                    c -= 2 * qi * pv.psi[ib.j];
                 }
-                f *= k.gradFactor(ib.r());
-                sx += f * ib.dx;
-                sy += f * ib.dy;
-                sz += f * ib.dz;
+                return c;
             });
-            ax += sx;
-            ay += sy;
-            az += sz;
         }
         if (penalty) {
             // Monaghan (1994): D ((r0/r)^p1 - (r0/r)^p2) x_ib / r^2 for r < r0.

@@ -144,6 +144,15 @@ public:
     /// same steps as one that went on, and the two stay bit-identical. Returns the seconds
     /// spent.
     double updateNeighbours();
+    /// The fields of the fluid set a density solver's step works on.
+    struct StepFields {
+        std::vector<Real>& rho;  ///< kg/m^3
+        std::vector<Real>& p;    ///< Pa
+        sph::VectorField& a;     ///< m/s^2
+    };
+    /// What every density solver's step starts with: updateNeighbours() (its seconds into
+    /// `searchSeconds`), then computeDensities() into the field `rho`.
+    StepFields beginDensityStep(double& searchSeconds);
     /// Rebuilds the neighbour lists at the current positions without ever reordering the
     /// fluid: for a solver that needs current lists at a point of its step where the
     /// reordering schedule of updateNeighbours() must not advance (DFSPH's first step, when

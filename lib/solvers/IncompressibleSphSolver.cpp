@@ -395,11 +395,8 @@ void IncompressibleSphSolver::solvePressure(FluidSystem& system, Real dt) {
 
 PressureStats IncompressibleSphSolver::step(FluidSystem& system, Real dt) {
     PressureStats stats;
-    stats.neighbourSearchTime = system.updateNeighbours();
+    auto [rho, p, a] = system.beginDensityStep(stats.neighbourSearchTime);
     auto& fluid = system.fluid();
-    auto& rho = fluid.scalar("rho");
-    auto& a = fluid.vector("a");
-    system.computeDensities(rho);
     system.computeNonPressureAccelerations(rho, a);
 
     const auto t0 = std::chrono::steady_clock::now();
@@ -407,7 +404,6 @@ PressureStats IncompressibleSphSolver::step(FluidSystem& system, Real dt) {
     {
         // a_p = G p / dt^2: the gradient the matrix was built from, so the step applies the
         // pressure exactly as the equation assumed.
-        const auto& p = fluid.scalar("p");
         const Vector pd = Eigen::Map<const Eigen::Matrix<Real, Eigen::Dynamic, 1>>(
                               p.data(), static_cast<Eigen::Index>(p.size()))
                               .cast<double>();

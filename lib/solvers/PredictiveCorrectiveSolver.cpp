@@ -184,15 +184,12 @@ void PredictiveCorrectiveSolver::predictDensities(const K& kernel, const FluidSy
 
 PressureStats PredictiveCorrectiveSolver::step(FluidSystem& system, Real dt) {
     PressureStats stats;
-    stats.neighbourSearchTime = system.updateNeighbours();
+    [[maybe_unused]] auto [rho, p, a] = system.beginDensityStep(stats.neighbourSearchTime);
     auto& fluid = system.fluid();
-    auto& rho = fluid.scalar("rho");
-    auto& p = fluid.scalar("p");
     const std::size_t n = fluid.size();
     const std::int64_t count = system.size();
     const Real rho0 = system.restDensity();
 
-    system.computeDensities(rho);
     system.computeNonPressureAccelerations(rho, accelerationNonPressure_);
     const auto start = std::chrono::steady_clock::now();
 
