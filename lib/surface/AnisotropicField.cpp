@@ -64,52 +64,21 @@ void AnisotropicField::prepare(const ParticleGrid& grid) {
         g.assign(n, 0.0f);
     }
 
-    const auto& dims = grid.dims();
     const int reachCells = static_cast<int>(std::ceil(std::max(ra, rs) / grid.cellSize()));
     const float* px = grid.x();
     const float* py = grid.y();
     const float* pz = grid.z();
-    constexpr int chunk = 4;
-    const int chunksPerRow = (dims[0] + chunk - 1) / chunk;
-    const std::int64_t work = static_cast<std::int64_t>(dims[1]) * dims[2] * chunksPerRow;
-    parallelForDynamic(
-        0, work,
-        [&](std::int64_t w) {
-            const int i0 = static_cast<int>(w % chunksPerRow) * chunk;
-            const std::int64_t row = w / chunksPerRow;
-            const int j = static_cast<int>(row % dims[1]);
-            const int k = static_cast<int>(row / dims[1]);
-            const int i1 = std::min(i0 + chunk, dims[0]) - 1;
-            const std::uint32_t b = grid.cellStart(grid.linear(i0, j, k));
-            const std::uint32_t e = grid.cellStart(grid.linear(i1, j, k) + 1);
-            if (b == e) {
-                return;
-            }
-            thread_local std::vector<float> qx, qy, qz;
-            qx.clear();
-            qy.clear();
-            qz.clear();
-            grid.forEachRun({i0 - reachCells, j - reachCells, k - reachCells},
-                            {i1 + reachCells, j + reachCells, k + reachCells},
-                            [&](std::uint32_t rb, std::uint32_t re) {
-                                qx.insert(qx.end(), px + rb, px + re);
-                                qy.insert(qy.end(), py + rb, py + re);
-                                qz.insert(qz.end(), pz + rb, pz + re);
-                            });
-            const int m = static_cast<int>(qx.size());
-            const int padded = (m + simdLanes - 1) / simdLanes * simdLanes;
-            qx.resize(padded, 1e30f);
-            qy.resize(padded, 1e30f);
-            qz.resize(padded, 1e30f);
+    grid.forEachChunk(
+        reachCells, [&](std::uint32_t b, std::uint32_t e, const ParticleGrid::Candidates& cand) {
             for (std::uint32_t s = b; s < e; ++s) {
                 const float xi = px[s], yi = py[s], zi = pz[s];
                 // Sums of w, w d, w d d^T with d = x_j - x_i, the neighbour count, and the
                 // smoothing weights' w_s, w_s d.
                 SimdF acc[15] = {};
-                for (int c = 0; c < padded; c += simdLanes) {
-                    const SimdF dx = simdLoad(&qx[c]) - xi;
-                    const SimdF dy = simdLoad(&qy[c]) - yi;
-                    const SimdF dz = simdLoad(&qz[c]) - zi;
+                for (int c = 0; c < cand.padded; c += simdLanes) {
+                    const SimdF dx = simdLoad(cand.x + c) - xi;
+                    const SimdF dy = simdLoad(cand.y + c) - yi;
+                    const SimdF dz = simdLoad(cand.z + c) - zi;
                     const SimdF r2 = dx * dx + dy * dy + dz * dz;
                     const SimdI in = r2 < ra2;
                     const SimdF q = simdMin(simdSqrt(r2) * invRa, simdBroadcast(1.0f));
@@ -181,8 +150,7 @@ void AnisotropicField::prepare(const ParticleGrid& grid) {
                 cy_[s] = static_cast<float>(yi + lambda * sum[13] * invS);
                 cz_[s] = static_cast<float>(zi + lambda * sum[14] * invS);
             }
-        },
-        8);
+        });
 
     float shift = 0.0f, far = 0.0f;
     for (std::size_t s = 0; s < n; ++s) {

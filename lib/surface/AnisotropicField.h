@@ -59,11 +59,7 @@ public:
     std::string type() const override { return "anisotropic"; }
     void prepare(const ParticleGrid& grid) override;
     double reach() const override { return reach_; }
-    void evaluate(const ParticleGrid& grid,
-                  const LatticePatch& patch,
-                  FieldScratch& scratch,
-                  float* out) const override;
-    float farValue() const override { return static_cast<float>(iso_); }
+    void evaluate(const ParticleGrid&, const LatticePatch&, FieldScratch&, float*) const override;
     float fog(float g) const override;
 
     /// Per sorted particle after prepare(): smoothed centre (relative to the grid origin, m),

@@ -63,18 +63,7 @@ void ColourField::evaluate(const ParticleGrid& grid,
     constexpr int group = 4 * simdLanes;
     const int padded = latticePositions(patch, scratch, group);
     gatherCandidates(grid, patch, reach(), scratch);
-    const auto& cand = scratch.candidates;
-    const int m = static_cast<int>(cand.size());
-    for (int d = 0; d < 4; ++d) {
-        scratch.p[d].resize(m);
-    }
-    for (int c = 0; c < m; ++c) {
-        const std::uint32_t s = cand[c];
-        scratch.p[0][c] = grid.x()[s];
-        scratch.p[1][c] = grid.y()[s];
-        scratch.p[2][c] = grid.z()[s];
-        scratch.p[3][c] = weights_[s];
-    }
+    const int m = candidatePositions(grid, scratch, weights_.data());
     auto& acc = scratch.acc[0];
     acc.resize(padded);
     const float invH = static_cast<float>(1.0 / settings_.kernelRadius());

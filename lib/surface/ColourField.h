@@ -27,12 +27,7 @@ public:
 
     std::string type() const override { return "colourField"; }
     void prepare(const ParticleGrid& grid) override;
-    double reach() const override { return settings_.kernelRadius(); }
-    void evaluate(const ParticleGrid& grid,
-                  const LatticePatch& patch,
-                  FieldScratch& scratch,
-                  float* out) const override;
-    float farValue() const override { return static_cast<float>(iso_); }
+    void evaluate(const ParticleGrid&, const LatticePatch&, FieldScratch&, float*) const override;
     float fog(float g) const override;
 
     /// a_j = V_j 8 / (pi h^3), sorted order (after prepare()).

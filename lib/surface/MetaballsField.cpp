@@ -22,22 +22,13 @@ void MetaballsField::evaluate(const ParticleGrid& grid,
     const int n = patch.size();
     const int padded = latticePositions(patch, scratch);
     gatherCandidates(grid, patch, reach(), scratch);
-    const auto& cand = scratch.candidates;
-    const int m = static_cast<int>(cand.size());
+    const int m = candidatePositions(grid, scratch);
     const float h2 = static_cast<float>(reach() * reach());
     const float b = static_cast<float>(blobbiness_);
     const float invR2 = static_cast<float>(1.0 / (radius_ * radius_));
     // The blob's value at h, computed by the same operations as the terms below, so that a
     // particle at or beyond h adds exactly zero.
     const SimdF cut = simdExp(b * (1.0f - simdBroadcast(h2) * invR2));
-    for (int d = 0; d < 3; ++d) {
-        scratch.p[d].resize(m);
-    }
-    for (int c = 0; c < m; ++c) {
-        scratch.p[0][c] = grid.x()[cand[c]];
-        scratch.p[1][c] = grid.y()[cand[c]];
-        scratch.p[2][c] = grid.z()[cand[c]];
-    }
     auto& acc = scratch.acc[0];
     acc.resize(padded);
     for (int v = 0; v < padded; v += simdLanes) {

@@ -1,7 +1,10 @@
 #pragma once
 
+#include "core/Parallel.h"
 #include "core/Types.h"
+#include "surface/SimdFloat.h"
 
+#include <algorithm>
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -87,6 +90,58 @@ public:
                 }
             }
         }
+    }
+
+    /// The candidates of one chunk of cells: every particle within `reachCells` cells of it,
+    /// in ascending sorted order, padded to whole SIMD vectors with points far away (1e30 m),
+    /// which a kernel evaluates to zero.
+    struct Candidates {
+        const float *x, *y, *z;
+        int padded;  ///< a multiple of simdLanes
+    };
+
+    /// The particle-to-particle sweep of the per-particle fields (kernel-weighted volumes,
+    /// anisotropy): calls f(begin, end, candidates) in parallel for each chunk of 4
+    /// consecutive cells along x that holds particles, [begin, end) its sorted indices. A
+    /// chunk shares one gathered candidate buffer: fewer copies per particle for a few more
+    /// (vectorised) distance tests.
+    template <class F>
+    void forEachChunk(int reachCells, F&& f) const {
+        constexpr int chunk = 4;
+        const int chunksPerRow = (dims_[0] + chunk - 1) / chunk;
+        const std::int64_t work = static_cast<std::int64_t>(dims_[1]) * dims_[2] * chunksPerRow;
+        parallelForDynamic(
+            0, work,
+            [&](std::int64_t w) {
+                const int i0 = static_cast<int>(w % chunksPerRow) * chunk;
+                const std::int64_t row = w / chunksPerRow;
+                const int j = static_cast<int>(row % dims_[1]);
+                const int k = static_cast<int>(row / dims_[1]);
+                const int i1 = std::min(i0 + chunk, dims_[0]) - 1;
+                const std::uint32_t b = cellStart(linear(i0, j, k));
+                const std::uint32_t e = cellStart(linear(i1, j, k) + 1);
+                if (b == e) {
+                    return;
+                }
+                thread_local std::vector<float> cx, cy, cz;
+                cx.clear();
+                cy.clear();
+                cz.clear();
+                forEachRun({i0 - reachCells, j - reachCells, k - reachCells},
+                           {i1 + reachCells, j + reachCells, k + reachCells},
+                           [&](std::uint32_t rb, std::uint32_t re) {
+                               cx.insert(cx.end(), x_.data() + rb, x_.data() + re);
+                               cy.insert(cy.end(), y_.data() + rb, y_.data() + re);
+                               cz.insert(cz.end(), z_.data() + rb, z_.data() + re);
+                           });
+                const int m = static_cast<int>(cx.size());
+                const int padded = (m + simdLanes - 1) / simdLanes * simdLanes;
+                cx.resize(padded, 1e30f);
+                cy.resize(padded, 1e30f);
+                cz.resize(padded, 1e30f);
+                f(b, e, Candidates{cx.data(), cy.data(), cz.data(), padded});
+            },
+            8);
     }
 
     /// Scatters a sorted-order array back to input order: out[order()[s]] = in[s].

@@ -114,71 +114,55 @@ void ScalarField::gatherCandidates(const ParticleGrid& grid,
     });
 }
 
+int ScalarField::candidatePositions(const ParticleGrid& grid,
+                                    FieldScratch& scratch,
+                                    const float* extra) const {
+    const auto& cand = scratch.candidates;
+    const int m = static_cast<int>(cand.size());
+    for (int d = 0; d < (extra ? 4 : 3); ++d) {
+        scratch.p[d].resize(m);
+    }
+    for (int c = 0; c < m; ++c) {
+        const std::uint32_t s = cand[c];
+        scratch.p[0][c] = grid.x()[s];
+        scratch.p[1][c] = grid.y()[s];
+        scratch.p[2][c] = grid.z()[s];
+        if (extra) {
+            scratch.p[3][c] = extra[s];
+        }
+    }
+    return m;
+}
+
 std::vector<float> ScalarField::kernelWeightedVolumes(const ParticleGrid& grid, double h) const {
     const std::size_t n = grid.size();
     std::vector<float> a(n, 0.0f);
-    const auto& dims = grid.dims();
     const int reachCells = static_cast<int>(std::ceil(h / grid.cellSize()));
     const float invH = static_cast<float>(1.0 / h);
     const float* px = grid.x();
     const float* py = grid.y();
     const float* pz = grid.z();
-    // A chunk of consecutive cells along x shares one gathered candidate buffer: fewer copies
-    // per particle for a few more (vectorised) distance tests.
-    constexpr int chunk = 4;
-    const int chunksPerRow = (dims[0] + chunk - 1) / chunk;
-    const std::int64_t work = static_cast<std::int64_t>(dims[1]) * dims[2] * chunksPerRow;
-
-    parallelForDynamic(
-        0, work,
-        [&](std::int64_t w) {
-            const int i0 = static_cast<int>(w % chunksPerRow) * chunk;
-            const std::int64_t row = w / chunksPerRow;
-            const int j = static_cast<int>(row % dims[1]);
-            const int k = static_cast<int>(row / dims[1]);
-            const int i1 = std::min(i0 + chunk, dims[0]) - 1;
-            const std::uint32_t b = grid.cellStart(grid.linear(i0, j, k));
-            const std::uint32_t e = grid.cellStart(grid.linear(i1, j, k) + 1);
-            if (b == e) {
-                return;
-            }
-            thread_local std::vector<float> cx, cy, cz;
-            cx.clear();
-            cy.clear();
-            cz.clear();
-            grid.forEachRun({i0 - reachCells, j - reachCells, k - reachCells},
-                            {i1 + reachCells, j + reachCells, k + reachCells},
-                            [&](std::uint32_t rb, std::uint32_t re) {
-                                cx.insert(cx.end(), px + rb, px + re);
-                                cy.insert(cy.end(), py + rb, py + re);
-                                cz.insert(cz.end(), pz + rb, pz + re);
-                            });
-            const int m = static_cast<int>(cx.size());
-            const int padded = (m + simdLanes - 1) / simdLanes * simdLanes;
-            // Padding far away contributes exactly zero.
-            cx.resize(padded, 1e30f);
-            cy.resize(padded, 1e30f);
-            cz.resize(padded, 1e30f);
-            const SimdF one = simdBroadcast(1.0f);
-            for (std::uint32_t s = b; s < e; ++s) {
-                SimdF sum{};
-                const float xi = px[s], yi = py[s], zi = pz[s];
-                for (int q = 0; q < padded; q += simdLanes) {
-                    const SimdF dx = simdLoad(&cx[q]) - xi;
-                    const SimdF dy = simdLoad(&cy[q]) - yi;
-                    const SimdF dz = simdLoad(&cz[q]) - zi;
-                    const SimdF r = simdSqrt(dx * dx + dy * dy + dz * dz);
-                    sum += CubicSplineShape::w(simdMin(r * invH, one));
-                }
-                float total = 0.0f;
-                for (int l = 0; l < simdLanes; ++l) {
-                    total += sum[l];
-                }
-                // The particle itself is among the candidates, so total >= w(0) = 1.
-                a[s] = 1.0f / total;
-            }
-        },
-        8);
+    grid.forEachChunk(reachCells,
+                      [&](std::uint32_t b, std::uint32_t e, const ParticleGrid::Candidates& c) {
+                          const SimdF one = simdBroadcast(1.0f);
+                          for (std::uint32_t s = b; s < e; ++s) {
+                              SimdF sum{};
+                              const float xi = px[s], yi = py[s], zi = pz[s];
+                              for (int q = 0; q < c.padded; q += simdLanes) {
+                                  const SimdF dx = simdLoad(c.x + q) - xi;
+                                  const SimdF dy = simdLoad(c.y + q) - yi;
+                                  const SimdF dz = simdLoad(c.z + q) - zi;
+                                  const SimdF r = simdSqrt(dx * dx + dy * dy + dz * dz);
+                                  sum += CubicSplineShape::w(simdMin(r * invH, one));
+                              }
+                              float total = 0.0f;
+                              for (int l = 0; l < simdLanes; ++l) {
+                                  total += sum[l];
+                              }
+                              // The particle itself is among the candidates, so total >= w(0) = 1.
+                              a[s] = 1.0f / total;
+                          }
+                      });
     return a;
 }
 

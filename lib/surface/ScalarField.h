@@ -69,15 +69,16 @@ public:
     /// Per-particle precomputation over the sorted particles (their cells are the blocks).
     virtual void prepare(const ParticleGrid& grid) = 0;
     /// Farthest distance at which a particle changes the field, m; before prepare() an upper
-    /// bound (the grid's margin is sized with it).
-    virtual double reach() const = 0;
+    /// bound (the grid's margin is sized with it). The kernel radius unless a field says
+    /// otherwise.
+    virtual double reach() const { return settings_.kernelRadius(); }
     /// Values g at the vertices of `patch` into out[patch.size()], x fastest, then y, z.
     virtual void evaluate(const ParticleGrid& grid,
                           const LatticePatch& patch,
                           FieldScratch& scratch,
                           float* out) const = 0;
-    /// g where no particle reaches (> 0: outside).
-    virtual float farValue() const = 0;
+    /// g where no particle reaches (> 0: outside): iso for the density-like fields.
+    virtual float farValue() const { return static_cast<float>(iso_); }
     /// The fog density in [0, 1] (1 inside) that g stands for, for the `density` volume.
     virtual float fog(float g) const = 0;
 
@@ -97,6 +98,12 @@ protected:
                           const LatticePatch& patch,
                           double radius,
                           FieldScratch& scratch) const;
+    /// The positions of scratch.candidates (relative to the grid origin) into scratch.p[0..2],
+    /// in candidate order, and `extra` (per sorted particle) into scratch.p[3] when given.
+    /// Returns the candidate count.
+    int candidatePositions(const ParticleGrid& grid,
+                           FieldScratch& scratch,
+                           const float* extra = nullptr) const;
     /// SPH particle volumes V_i = m / rho_i with rho_i = sum_j m W(x_i - x_j, h) (the
     /// cubic spline, self included), in sorted order, as the colour field of Mueller et al.
     /// (2003) weights them. Returned as a_i = V_i * 8 / (pi h^3): the factor of w(q).

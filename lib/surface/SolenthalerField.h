@@ -33,10 +33,7 @@ public:
                      double tHigh);
 
     std::string type() const override { return "solenthaler"; }
-    void evaluate(const ParticleGrid& grid,
-                  const LatticePatch& patch,
-                  FieldScratch& scratch,
-                  float* out) const override;
+    void evaluate(const ParticleGrid&, const LatticePatch&, FieldScratch&, float*) const override;
 
     /// The radius factor f(EVmax) of the paper.
     float radiusFactor(float evMax) const;

@@ -68,16 +68,7 @@ int ZhuBridsonField::accumulate(const ParticleGrid& grid,
                                 bool jacobian) const {
     const int padded = latticePositions(patch, scratch);
     gatherCandidates(grid, patch, radius_, scratch);
-    const auto& cand = scratch.candidates;
-    const int m = static_cast<int>(cand.size());
-    for (int d = 0; d < 3; ++d) {
-        scratch.p[d].resize(m);
-    }
-    for (int c = 0; c < m; ++c) {
-        scratch.p[0][c] = grid.x()[cand[c]];
-        scratch.p[1][c] = grid.y()[cand[c]];
-        scratch.p[2][c] = grid.z()[cand[c]];
-    }
+    const int m = candidatePositions(grid, scratch);
     const float invR2 = static_cast<float>(1.0 / (radius_ * radius_));
     if (jacobian) {
         sumAverages<true>(scratch, padded, m, invR2);

@@ -31,10 +31,7 @@ public:
     std::string type() const override { return "zhuBridson"; }
     void prepare(const ParticleGrid& grid) override;
     double reach() const override { return radius_; }
-    void evaluate(const ParticleGrid& grid,
-                  const LatticePatch& patch,
-                  FieldScratch& scratch,
-                  float* out) const override;
+    void evaluate(const ParticleGrid&, const LatticePatch&, FieldScratch&, float*) const override;
     /// R: no neighbour in reach, as far outside as the method can tell.
     float farValue() const override { return static_cast<float>(radius_ - iso_); }
     float fog(float g) const override;
