@@ -40,23 +40,7 @@ Eigen::Vector3i PointGrid::cellOf(const Vec3d& p) const {
 
 bool PointGrid::anyCloserThan(const Vec3d& p, double radius) const {
     const double r2 = radius * radius;
-    const Eigen::Vector3i c = cellOf(p);
-    for (int dz = -1; dz <= 1; ++dz) {
-        for (int dy = -1; dy <= 1; ++dy) {
-            for (int dx = -1; dx <= 1; ++dx) {
-                const auto it = cells_.find(key(c.x() + dx, c.y() + dy, c.z() + dz));
-                if (it == cells_.end()) {
-                    continue;
-                }
-                for (std::uint32_t k = it->second.first; k < it->second.second; ++k) {
-                    if ((points_[order_[k]] - p).squaredNorm() < r2) {
-                        return true;
-                    }
-                }
-            }
-        }
-    }
-    return false;
+    return visitAround(p, [r2](std::uint32_t, double d2) { return d2 < r2; });
 }
 
 }  // namespace spindrift::geometry

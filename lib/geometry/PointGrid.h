@@ -26,6 +26,24 @@ public:
     template <class F>
     void forEachNeighbour(const Vec3d& p, double radius, F&& f) const {
         const double r2 = radius * radius;
+        visitAround(p, [&](std::uint32_t j, double d2) {
+            if (d2 <= r2) {
+                f(static_cast<std::size_t>(j));
+            }
+            return false;
+        });
+    }
+
+    /// True when some point lies within `radius` of p (strictly closer than radius).
+    bool anyCloserThan(const Vec3d& p, double radius) const;
+
+    std::size_t size() const { return points_.size(); }
+
+private:
+    // Calls stop(j, |p - x_j|^2) for every point j in the 27 cells around p's, until it
+    // returns true; returns whether it did.
+    template <class F>
+    bool visitAround(const Vec3d& p, F&& stop) const {
         const Eigen::Vector3i c = cellOf(p);
         for (int dz = -1; dz <= 1; ++dz) {
             for (int dy = -1; dy <= 1; ++dy) {
@@ -36,21 +54,15 @@ public:
                     }
                     for (std::uint32_t k = it->second.first; k < it->second.second; ++k) {
                         const std::uint32_t j = order_[k];
-                        if ((points_[j] - p).squaredNorm() <= r2) {
-                            f(static_cast<std::size_t>(j));
+                        if (stop(j, (points_[j] - p).squaredNorm())) {
+                            return true;
                         }
                     }
                 }
             }
         }
+        return false;
     }
-
-    /// True when some point lies within `radius` of p (strictly closer than radius).
-    bool anyCloserThan(const Vec3d& p, double radius) const;
-
-    std::size_t size() const { return points_.size(); }
-
-private:
     Eigen::Vector3i cellOf(const Vec3d& p) const;
     static std::uint64_t key(int x, int y, int z) {
         // 21 bits per axis around an offset: +-1e6 cells, far more than a case needs.

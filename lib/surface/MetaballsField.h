@@ -27,10 +27,7 @@ namespace spindrift::surface {
 /// ```
 class MetaballsField : public ScalarField {
 public:
-    MetaballsField(const FieldSettings& settings,
-                   double isoValue,
-                   double blobRadius,
-                   double blobbiness);
+    MetaballsField(const FieldSettings& settings, double iso, double blobRadius, double blobbiness);
 
     std::string type() const override { return "metaballs"; }
     void prepare(const ParticleGrid& grid) override;
