@@ -318,9 +318,31 @@ SampleResult SampleScene::sample(Log& log) const {
                                    (c & 4) ? o.clip.hi.z() : o.clip.lo.z());
                 region.extend(pose.toBody(corner));
             }
-            sb.distance = SignedDistanceGrid::fromShape(bodyShape, distanceVoxel_,
-                                                        (b.layers + 2) * s, region);
-            sb.surface = sb.distance.isoSurface(0.0);
+            // A body thinner than a voxel can fall between the voxel centres: no voxel inside,
+            // so no surface to render and an empty distance grid. Halve the voxel until the
+            // body shows (three times at most), and say so.
+            double voxel = distanceVoxel_;
+            for (int halvings = 0;; ++halvings) {
+                sb.distance =
+                    SignedDistanceGrid::fromShape(bodyShape, voxel, (b.layers + 2) * s, region);
+                sb.surface = sb.distance.isoSurface(0.0);
+                if (!sb.surface.triangles.empty()) {
+                    break;
+                }
+                if (halvings == 3) {
+                    throw Error("boundaries/" + b.name +
+                                ": no surface in its distance grid even at a voxel of " +
+                                std::to_string(voxel) +
+                                " m: is the body thinner than that? Set distanceVoxelSize "
+                                "in system/sampleDict below its thickness");
+                }
+                voxel /= 2;
+            }
+            if (voxel != distanceVoxel_) {
+                log.warning("boundaries/", b.name, ": thinner than distanceVoxelSize ",
+                            distanceVoxel_, " m, so its distance grid and surface mesh use ", voxel,
+                            " m voxels (set distanceVoxelSize to choose)");
+            }
             out.boundaries.push_back(std::move(sb));
         }
     }

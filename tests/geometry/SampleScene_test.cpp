@@ -113,6 +113,33 @@ TEST(SampleScene, MovingBoundaryIsStoredInTheBodyFrame) {
               "constantVelocity");
 }
 
+// A paddle 0.03 m thick at 0.05 m voxels can fall between the voxel centres (the waveTank
+// tutorial at a coarse spacing did): the voxel is halved until the body shows, and its
+// surface mesh spans the paddle to within a voxel.
+TEST(SampleScene, ThinBoundaryGetsFinerVoxels) {
+    const std::string text =
+        tankCase("boundaries { paddle { type box; min (0.611 0.1 0.1); max (0.641 0.5 0.9); } }");
+    const Dictionary d = Dictionary::parse(text, "sampleDict");
+    const FluidProperties fp(Dictionary::parse(phasesText, "fluidProperties"));
+    std::ostringstream out, err;
+    Log log("sphSample", out, err);
+    const SampleResult r = SampleScene(d, fp, Vec3d(0, -9.81, 0), ".").sample(log);
+    ASSERT_EQ(r.boundaries.size(), 2u);
+    const TriangleMesh& surface = r.boundaries[1].surface;
+    ASSERT_FALSE(surface.triangles.empty());
+    BoundingBox b;
+    for (const auto& v : surface.vertices) {
+        b.extend(v.cast<double>());
+    }
+    // The finer voxel is 0.025 m (one halving); the mesh lies within one of the box.
+    EXPECT_NEAR(b.lo.x(), 0.611, 0.025);
+    EXPECT_NEAR(b.hi.x(), 0.641, 0.025);
+    EXPECT_NEAR(b.hi.z(), 0.9, 0.025);
+    EXPECT_NE(err.str().find("boundaries/paddle: thinner than distanceVoxelSize 0.05 m"),
+              std::string::npos)
+        << err.str();
+}
+
 TEST(SampleScene, MeshRegionVolumeIsLogged) {
     TestDir dir;
     // An octahedron |x| + |y| + |z| <= r, r = 0.3, centred in the tank: volume 4 r^3 / 3.
