@@ -93,10 +93,11 @@ if(TARGET sphSample AND TARGET sphSolve AND TARGET sphFront AND TARGET sphDictio
 endif()
 
 # The waveTank tutorial at 1.6x its spacing, cut to 1.2 s, in a temporary directory:
-# sphSample, sphSolve, sphSurface and sphFoam; spray, foam and bubbles all appear, and
+# its own Allrun (sphSample to sphRender and sphToVTK, small frames); a frame and a VTK
+# series entry per time, spray, foam and bubbles all appear, and
 # postProcessing/sphFoam/foamInfo.dat agrees with every <t>/whitewater written.
 if(TARGET sphSample AND TARGET sphSolve AND TARGET sphSurface AND TARGET sphFoam
-   AND SPINDRIFT_PYTHON3)
+   AND TARGET sphRender AND TARGET sphToVTK AND SPINDRIFT_PYTHON3)
   add_test(NAME waveTank
            COMMAND ${SPINDRIFT_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/waveTank.py
                    ${CMAKE_BINARY_DIR}/bin ${CMAKE_SOURCE_DIR})

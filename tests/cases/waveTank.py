@@ -1,7 +1,9 @@
 #!/usr/bin/env python3
-"""The waveTank tutorial, very coarse, to the end of sphFoam: sphSample, sphSolve,
-sphSurface and sphFoam on a copy of tutorials/waveTank in a temporary directory, at 1.6
-times the spacing and a short end time. Checks that spray, foam and bubbles all appear, and that
+"""The waveTank tutorial, very coarse, run whole by its own Allrun on a copy of
+tutorials/waveTank in a temporary directory (sphSample, sphSolve, sphSurface, sphFoam,
+sphRender, sphToVTK), at 1.6 times the spacing, a short end time and small frames. Checks
+that every step ran, that every write time has a rendered frame and a VTK series entry, that
+spray, foam and bubbles all appear, and that
 postProcessing/sphFoam/foamInfo.dat agrees with the fields written in every
 <t>/whitewater: counts per type, totals, the balance total(t) = total(t - 1) + generated -
 removed, ids unique, handed out in order and never reused, lifetimes positive, positions inside the domain.
@@ -17,7 +19,7 @@ import subprocess
 import sys
 import tempfile
 
-BIN, SOURCE = sys.argv[1], sys.argv[2]
+BIN, SOURCE = os.path.abspath(sys.argv[1]), os.path.abspath(sys.argv[2])
 failures = []
 passes = 0
 
@@ -37,13 +39,17 @@ def check(condition, what, detail=""):
         print("FAIL:", what, detail)
 
 
-def run(case, app):
-    p = subprocess.run([os.path.join(BIN, app), "-case", case], capture_output=True, text=True)
-    with open(os.path.join(case, "log." + app), "w") as f:
-        f.write(p.stdout + p.stderr)
+def run_allrun(case):
+    """The tutorial's own script, the applications from BIN, as a user's copy runs it."""
+    env = dict(os.environ, PATH=BIN + os.pathsep + os.environ.get("PATH", ""),
+               SPINDRIFT_DIR=SOURCE)
+    p = subprocess.run(["bash", "Allrun"], cwd=case, env=env, capture_output=True, text=True)
     if p.returncode != 0:
         print(p.stdout[-3000:], p.stderr[-3000:])
-        sys.exit("%s failed with status %d" % (app, p.returncode))
+        for log in sorted(f for f in os.listdir(case) if f.startswith("log.")):
+            with open(os.path.join(case, log)) as f:
+                print("==", log, "==\n", f.read()[-2000:])
+        sys.exit("Allrun failed with status %d" % p.returncode)
 
 
 def read_field(path):
@@ -89,6 +95,9 @@ def make_case(case):
     set_entry(os.path.join(system, "sampleDict"), "particleSpacing", str(SPACING))
     set_entry(os.path.join(system, "controlDict"), "endTime", str(END_TIME))
     set_entry(os.path.join(system, "surfaceDict"), "particleRadius", str(SPACING / 2))
+    # Small frames, one ray per pixel: the render step is exercised, not judged.
+    set_entry(os.path.join(system, "renderDict"), "resolution", "(192 96)")
+    set_entry(os.path.join(system, "renderDict"), "samples", "1")
     # The particles weigh MASS_RATIO times the tutorial's: so do the kinetic-energy limits.
     foam = os.path.join(system, "foamDict")
     with open(foam) as f:
@@ -127,13 +136,32 @@ def main():
     with tempfile.TemporaryDirectory(prefix="waveTank.") as tmp:
         case = os.path.join(tmp, "waveTank")
         make_case(case)
-        for app in ("sphSample", "sphSolve", "sphSurface", "sphFoam"):
-            run(case, app)
+        run_allrun(case)
+        for app in ("sphSample", "sphSolve", "sphSurface", "sphFoam", "sphRender", "sphToVTK"):
+            log = os.path.join(case, "log." + app)
+            check(os.path.isfile(log) and "End" in open(log).read(),
+                  "Allrun ran %s to its end (log.%s)" % (app, app))
 
         rows = foam_info(case)
         times = sorted((float(n), n) for n in os.listdir(case)
                        if re.fullmatch(r"[0-9.eE+-]+", n) and
                        os.path.isdir(os.path.join(case, n, "fluid")))
+        frames = os.path.join(case, "postProcessing", "sphRender", "side")
+        pngs = [f for f in os.listdir(frames) if f.endswith(".png")] if os.path.isdir(
+            frames) else []
+        good = [f for f in pngs
+                if open(os.path.join(frames, f), "rb").read(8) == b"\x89PNG\r\n\x1a\n"]
+        check(len(pngs) == len(times) and good == pngs,
+              "sphRender drew a frame for each of the %d times" % len(times),
+              "%d PNG files, %d valid" % (len(pngs), len(good)))
+        vtk = os.path.join(case, "VTK")
+        series = sorted(f for f in os.listdir(vtk) if f.endswith(".pvd")) if os.path.isdir(
+            vtk) else []
+        fluid = [f for f in series if "fluid" in f]
+        entries = len(re.findall(r"<DataSet ", open(os.path.join(vtk, fluid[0])).read())) \
+            if fluid else 0
+        check(entries == len(times), "sphToVTK wrote a fluid series with every time",
+              "series %s, %d entries" % (series, entries))
         check([r[0] for r in rows] == [n for _, n in times],
               "foamInfo.dat has one row per fluid time, in time order",
               "%s vs %s" % ([r[0] for r in rows][:5], [n for _, n in times][:5]))
