@@ -81,67 +81,32 @@ Simulation::Simulation(Case run, Log& log, const models::FluidModelRegistry* mod
 
 Simulation::~Simulation() = default;
 
-void Simulation::readCase(const models::FluidModelRegistry* models) {
-    // Times to start from.
-    std::vector<std::string> names;
-    std::vector<double> values;
-    for (const Instant& t : case_.times()) {
-        if (std::filesystem::is_directory(case_.setPath(t, "fluid"))) {
-            names.push_back(t.name);
-            values.push_back(t.value);
-        }
-    }
-    if (names.empty()) {
-        throw Error(case_.path("0/fluid").string() +
-                    ": no time folder with fluid particles (run sphSample first)");
-    }
-    startName_ = control_.selectStartTime(names, values);
-    const double folderValue = values[static_cast<std::size_t>(
-        std::find(names.begin(), names.end(), startName_) - names.begin())];
-    const StartState start = readStartState(case_.path(startName_), folderValue);
+namespace {
 
-    // Constants of the case.
-    const Dictionary& particles = case_.dict("constant/particleProperties");
-    const double spacing = particles.getCheck<double>(
-        "particleSpacing", [](double v) { return v > 0 && std::isfinite(v); }, "a spacing > 0 (m)");
-    const double volume = particles.getCheckOrDefault<double>(
-        "particleVolume", spacing * spacing * spacing,
-        [](double v) { return v > 0 && std::isfinite(v); }, "a volume > 0 (m^3)");
-
-    fluidProperties_ = case_.fluidProperties();
-    const Vec3d g = case_.gravity(&log_);
-
-    const Dictionary& schemes = case_.dict("system/sphSchemes");
-    const Dictionary& solution = case_.appDict("system/sphSolution");
-    const sph::Kernel kernel = sph::makeKernel(schemes, static_cast<Real>(spacing));
-    sph::NeighbourSearchSettings searchSettings;
-    if (const Dictionary* ns = schemes.findDict("neighbourSearch")) {
-        searchSettings = sph::NeighbourSearchSettings::read(*ns);
-    }
-    FluidSettings fs;
-    fs.readSchemes(schemes);
-    fs.spacing = spacing;
-    fs.gravity = g;
-
-    // The walls: every folder of constant/boundary, merged into one set; `body` numbers
-    // them in name order.
-    const auto boundaryDir = case_.path("constant/boundary");
-    std::vector<std::filesystem::path> wallDirs;
+// The walls of the case: every folder of constant/boundary, merged into one set whose label
+// `body` numbers them in name order (their names into `names`), each with its motion from
+// particleProperties' boundaries/<name>/motion (static when absent).
+struct Walls {
+    sph::ParticleSet particles{"boundary", sph::ParticleSet::Kind::boundary};
+    std::vector<Motion> motions;
+};
+Walls readWalls(const Case& c, const Dictionary& particles, std::vector<std::string>& names) {
+    const auto boundaryDir = c.path("constant/boundary");
+    std::vector<std::filesystem::path> dirs;
     if (std::filesystem::is_directory(boundaryDir)) {
         for (const auto& e : std::filesystem::directory_iterator(boundaryDir)) {
             if (e.is_directory() && e.path().filename().string()[0] != '.') {
-                wallDirs.push_back(e.path());
+                dirs.push_back(e.path());
             }
         }
     }
-    std::sort(wallDirs.begin(), wallDirs.end());
+    std::sort(dirs.begin(), dirs.end());
     const Dictionary* motionsDict = particles.findDict("boundaries");
-    sph::ParticleSet walls("boundary", sph::ParticleSet::Kind::boundary);
-    walls.addScalar("volume");
-    walls.addVector("normals");
-    walls.addLabel("body", 0, false);
-    std::vector<Motion> motions;
-    for (const auto& dir : wallDirs) {
+    Walls walls;
+    walls.particles.addScalar("volume");
+    walls.particles.addVector("normals");
+    walls.particles.addLabel("body", 0, false);
+    for (const auto& dir : dirs) {
         const std::string name = dir.filename().string();
         sph::ParticleSet w = sph::readParticleSet(dir, name, sph::ParticleSet::Kind::boundary);
         for (const char* required : {"volume", "normals"}) {
@@ -153,21 +118,105 @@ void Simulation::readCase(const models::FluidModelRegistry* models) {
         part.addScalar("volume") = w.scalar("volume");
         part.addVector("normals") = w.vector("normals");
         part.positions() = w.positions();
-        part.addLabel("body", static_cast<Index>(bodyNames_.size()), false);
+        part.addLabel("body", static_cast<Index>(names.size()), false);
         part.resize(w.size());
-        walls.append(part);
+        walls.particles.append(part);
         Motion m;
         const Dictionary* md = motionsDict ? motionsDict->findDict(name) : nullptr;
         if (md && md->findDict("motion")) {
             m = Motion::fromDict(md->subDict("motion"));
         }
-        motions.push_back(m);
-        bodyNames_.push_back(name);
+        walls.motions.push_back(m);
+        names.push_back(name);
     }
+    return walls;
+}
+
+// The phases the fluid particles carry, sorted (a handful at most: a linear search per
+// particle); errors about them then name the later phase's key.
+std::vector<Index> phasesUsed(const sph::ParticleSet& fluid) {
+    std::vector<Index> used;
+    if (fluid.has("phase")) {
+        for (const Index p : fluid.label("phase")) {
+            if (std::find(used.begin(), used.end(), p) == used.end()) {
+                used.push_back(p);
+            }
+        }
+    }
+    std::sort(used.begin(), used.end());
+    return used;
+}
+
+// The blow-up limit: far above any speed the case can reach by falling across itself
+// (20 times the free-fall speed over the diagonal of fluid and walls), or `maxSpeed`.
+double blowUpSpeed(const FluidSystem& system,
+                   const Dictionary& solution,
+                   double spacing,
+                   const Vec3d& g) {
+    Vec3d lo = Vec3d::Constant(1e30), hi = Vec3d::Constant(-1e30);
+    for (const sph::ParticleSet* set : {&system.fluid(), &system.boundary()}) {
+        const auto& x = set->positions();
+        for (std::size_t i = 0; i < set->size(); ++i) {
+            lo = lo.cwiseMin(x[i].cast<double>());
+            hi = hi.cwiseMax(x[i].cast<double>());
+        }
+    }
+    const double size = std::max((hi - lo).norm(), spacing);
+    const double fallSpeed = std::sqrt(2 * std::max(g.norm(), 1.0) * size);
+    return solution.getCheckOrDefault<double>(
+        "maxSpeed", 20 * fallSpeed, [](double v) { return v > 0; }, "a speed > 0 (m/s)");
+}
+
+// The start folder controlDict chooses among the times with fluid particles (its name into
+// `name`) and the restart state written there.
+StartState selectStart(const Case& c, RunControl& control, std::string& name) {
+    std::vector<std::string> names;
+    std::vector<double> values;
+    for (const Instant& t : c.times()) {
+        if (std::filesystem::is_directory(c.setPath(t, "fluid"))) {
+            names.push_back(t.name);
+            values.push_back(t.value);
+        }
+    }
+    if (names.empty()) {
+        throw Error(c.path("0/fluid").string() +
+                    ": no time folder with fluid particles (run sphSample first)");
+    }
+    name = control.selectStartTime(names, values);
+    const double folderValue = values[static_cast<std::size_t>(
+        std::find(names.begin(), names.end(), name) - names.begin())];
+    return readStartState(c.path(name), folderValue);
+}
+
+}  // namespace
+
+void Simulation::readCase(const models::FluidModelRegistry* models) {
+    const StartState start = selectStart(case_, control_, startName_);
+
+    // Constants of the case.
+    const Dictionary& particles = case_.dict("constant/particleProperties");
+    const double spacing = particles.getCheck<double>(
+        "particleSpacing", [](double v) { return v > 0 && std::isfinite(v); }, "a spacing > 0 (m)");
+    const double volume = particles.getCheckOrDefault<double>(
+        "particleVolume", spacing * spacing * spacing,
+        [](double v) { return v > 0 && std::isfinite(v); }, "a volume > 0 (m^3)");
+    fluidProperties_ = case_.fluidProperties();
+    const Vec3d g = case_.gravity(&log_);
+    const Dictionary& schemes = case_.dict("system/sphSchemes");
+    const Dictionary& solution = case_.appDict("system/sphSolution");
+    sph::NeighbourSearchSettings searchSettings;
+    if (const Dictionary* ns = schemes.findDict("neighbourSearch")) {
+        searchSettings = sph::NeighbourSearchSettings::read(*ns);
+    }
+    FluidSettings fs;
+    fs.readSchemes(schemes);
+    fs.spacing = spacing;
+    fs.gravity = g;
+
+    Walls walls = readWalls(case_, particles, bodyNames_);
     // particleProperties is sphSample's record: keys this solver does not need are fine.
     particles.markUsed();
 
-    // The fluid of the start time.
     sph::ParticleSet fluid = sph::readParticleSet(case_.path(startName_ + "/fluid"), "fluid",
                                                   sph::ParticleSet::Kind::fluid);
     if (!fluid.has("U")) {
@@ -176,53 +225,19 @@ void Simulation::readCase(const models::FluidModelRegistry* models) {
     // One fluid until phases are physics of their own: the phases the particles carry
     // must agree in rho0 and nu (an Error naming fluidProperties' key otherwise; it used
     // to run every particle with the largest nu of all phases).
-    std::vector<Index> phasesUsed;  // a handful at most: a linear search per particle
-    if (fluid.has("phase")) {
-        for (const Index p : fluid.label("phase")) {
-            if (std::find(phasesUsed.begin(), phasesUsed.end(), p) == phasesUsed.end()) {
-                phasesUsed.push_back(p);
-            }
-        }
-    }
-    std::sort(phasesUsed.begin(), phasesUsed.end());  // errors name the later phase's key
-    const Phase one = fluidProperties_.singleFluid(phasesUsed);
+    const Phase one = fluidProperties_.singleFluid(phasesUsed(fluid));
     fs.restDensity = one.rho0;
     fs.mass = one.rho0 * volume;
     fs.nu = one.nu;
-    system_ = std::make_unique<FluidSystem>(std::move(fluid), std::move(walls), kernel,
-                                            searchSettings, fs, std::move(motions));
-    if (const Dictionary* list = schemes.findDict("models")) {
-        for (const std::string& name : list->keys()) {
-            const Dictionary& md = list->subDict(name);
-            if (!models) {
-                throw Error::at(md.location(), md.scope(),
-                                "this program has no fluid models (lib/models); use sphSolve");
-            }
-            system_->addModel(models->create(md));
-        }
-    }
-    const Dictionary& solverDict = solution.subDict("pressureSolver");
-    solver_ = pressureSolvers().create(solverDict, *system_);
+    system_ = std::make_unique<FluidSystem>(std::move(fluid), std::move(walls.particles),
+                                            sph::makeKernel(schemes, Real(spacing)), searchSettings,
+                                            fs, std::move(walls.motions));
+    addModels(schemes, models);
+    solver_ = pressureSolvers().create(solution.subDict("pressureSolver"), *system_);
     const Dictionary* ts = solution.findDict("timeStep");
     timeStep_ = ts ? TimeStepControl(*ts, control_.settings().deltaT)
                    : TimeStepControl(Dictionary(), control_.settings().deltaT);
-
-    // Blow-up limit: far above any speed the case can reach by falling across itself.
-    Vec3d lo = Vec3d::Constant(1e30), hi = Vec3d::Constant(-1e30);
-    const auto& x = system_->fluid().positions();
-    for (std::size_t i = 0; i < system_->fluid().size(); ++i) {
-        lo = lo.cwiseMin(x[i].cast<double>());
-        hi = hi.cwiseMax(x[i].cast<double>());
-    }
-    const auto& bx = system_->boundary().positions();
-    for (std::size_t b = 0; b < system_->boundary().size(); ++b) {
-        lo = lo.cwiseMin(bx[b].cast<double>());
-        hi = hi.cwiseMax(bx[b].cast<double>());
-    }
-    const double size = std::max((hi - lo).norm(), spacing);
-    const double fallSpeed = std::sqrt(2 * std::max(g.norm(), 1.0) * size);
-    speedLimit_ = solution.getCheckOrDefault<double>(
-        "maxSpeed", 20 * fallSpeed, [](double v) { return v > 0; }, "a speed > 0 (m/s)");
+    speedLimit_ = blowUpSpeed(*system_, solution, spacing, g);
 
     schemes.reportUnused();
     solution.reportUnused();
@@ -231,6 +246,21 @@ void Simulation::readCase(const models::FluidModelRegistry* models) {
     proposedDeltaT_ = start.deltaT > 0 ? start.deltaT : control_.settings().deltaT;
     timeStep_.recordIterations(start.iterations);  // iterationFeedback continues on a restart
     system_->placeBoundaries(control_.value());
+}
+
+void Simulation::addModels(const Dictionary& schemes, const models::FluidModelRegistry* models) {
+    const Dictionary* list = schemes.findDict("models");
+    if (!list) {
+        return;
+    }
+    for (const std::string& name : list->keys()) {
+        const Dictionary& md = list->subDict(name);
+        if (!models) {
+            throw Error::at(md.location(), md.scope(),
+                            "this program has no fluid models (lib/models); use sphSolve");
+        }
+        system_->addModel(models->create(md));
+    }
 }
 
 void Simulation::logSetup() {

@@ -79,6 +79,8 @@ public:
 
 private:
     void readCase(const models::FluidModelRegistry* models);
+    // The fluid models listed in sphSchemes' `models`, added to the system.
+    void addModels(const Dictionary& schemes, const models::FluidModelRegistry* models);
     void logSetup();
     double chooseDeltaT();
 
