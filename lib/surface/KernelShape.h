@@ -1,5 +1,6 @@
 #pragma once
 
+#include "core/CubicSpline.h"
 #include "surface/SimdFloat.h"
 
 #include <numbers>
@@ -12,39 +13,19 @@ namespace spindrift::surface {
 /// not the other, so they agree to a few ulps, not bit for bit: lattice values that must
 /// agree bit for bit all go through the same SIMD code.
 ///
-/// Why not sph::CubicSplineKernel: that one is scalar, per pair, in the survey's h = H / 2;
-/// this one is evaluated on SIMD lanes per lattice vertex, in support units, as splashsurf
-/// writes it. The two agree (W = 8/(pi H^3) w(r/H) is the survey's W with h = H/2).
-///
-/// cubicSpline: the M4 B-spline of Monaghan & Lattanzio (1985) with compact support h, as
-/// splashsurf and SPlisHSPlasH write it: W(r) = 8 / (pi h^3) w(q) with
-/// w(q) = 6 (q^3 - q^2) + 1 for q <= 1/2 and 2 (1 - q)^3 for 1/2 < q <= 1. Unit integral.
+/// cubicSpline: core/CubicSpline.h's f (the solver's kernel too) in support units,
+/// W(r) = 8 / (pi h^3) w(r / h) with w(q) = 3/2 f(2q) (w(0) = 1, w(1/2) = 1/4, w(1) = 0); the
+/// SIMD form evaluates both pieces and selects one per lane.
 struct CubicSplineShape {
     /// 8 / pi: W(r) = normalisation / h^3 * w(r / h).
-    static constexpr double normalisation = 8.0 / std::numbers::pi;
+    static constexpr double normalisation = 8 / std::numbers::pi;
 
-    static float w(float q) {
-        const float t = q < 1.0f ? 1.0f - q : 0.0f;
-        const float outer = 2.0f * (t * t * t);
-        const float inner = 1.0f + 6.0f * (q * q) * (q - 1.0f);
-        return q <= 0.5f ? inner : outer;
-    }
+    static float w(float q) { return 1.5f * cubicSpline::f(2.0f * q); }
     static SimdF w(SimdF q) {
-        const SimdF t = simdMax(1.0f - q, SimdF{});
-        const SimdF outer = 2.0f * (t * t * t);
-        const SimdF inner = 1.0f + 6.0f * (q * q) * (q - 1.0f);
-        return simdSelect(q <= 0.5f, inner, outer);
-    }
-    /// dw/dq (for gradients).
-    static float dw(float q) {
-        if (q >= 1.0f) {
-            return 0.0f;
-        }
-        if (q <= 0.5f) {
-            return 6.0f * q * (3.0f * q - 2.0f);
-        }
-        const float t = 1.0f - q;
-        return -6.0f * t * t;
+        const SimdF q2 = 2.0f * q;
+        const SimdF in = cubicSpline::inner<SimdF, float>(q2);
+        const SimdF out = cubicSpline::outer<SimdF, float>(simdMax(2.0f - q2, SimdF{}));
+        return 1.5f * simdSelect(q2 < 1.0f, in, out);
     }
 };
 

@@ -1,0 +1,61 @@
+#pragma once
+
+#include <numbers>
+
+namespace spindrift::cubicSpline {
+
+/// The cubic spline kernel (Monaghan 1992; the M4 B-spline of Monaghan & Lattanzio 1985),
+/// the one formula of it that the solver (sph::CubicSplineKernel) and the surface fields
+/// (surface::CubicSplineShape, on SIMD lanes) both evaluate, as the survey writes it
+/// (Ihmsen et al. 2014, eq. 5):
+///
+///     W(r) = 3 / (2 pi h^3) f(q),  q = r / h,
+///     f(q) = 2/3 - q^2 + q^3 / 2   for q < 1,
+///            (2 - q)^3 / 6         for 1 <= q < 2,   0 beyond.
+///
+/// In support units (H = 2h, q_H = r / H, as splashsurf writes it) the same function is
+/// W = 8 / (pi H^3) w(q_H) with w(q_H) = 3/2 f(2 q_H). Unit integral. The pieces are
+/// templates over the number type T and its scalar S, so that a SIMD type uses them as they
+/// are.
+
+/// 3 / (2 pi): W(r) = normalisation / h^3 * f(r / h).
+inline constexpr double normalisation = 3 / (2 * std::numbers::pi);
+
+/// The inner piece, for q < 1.
+template <class T, class S = T>
+T inner(T q) {
+    return S(2) / 3 - q * q + S(0.5) * q * q * q;
+}
+/// The outer piece as a function of t = 2 - q, for 1 <= q < 2 (zero at t = 0).
+template <class T, class S = T>
+T outer(T t) {
+    return t * t * t * (S(1) / 6);
+}
+
+/// f(q) for a scalar q >= 0.
+template <class T>
+T f(T q) {
+    if (q < 1) {
+        return inner(q);
+    }
+    if (q < 2) {
+        return outer(T(2) - q);
+    }
+    return T(0);
+}
+
+/// (df/dq) / q for a scalar q >= 0: -2 + 3/2 q inside, -(2 - q)^2 / (2q) outside, zero
+/// beyond 2; finite at q = 0 (df/dq vanishes there linearly).
+template <class T>
+T gradOverQ(T q) {
+    if (q < 1) {
+        return T(-2) + T(1.5) * q;
+    }
+    if (q < 2) {
+        const T t = 2 - q;
+        return -T(0.5) * t * t / q;
+    }
+    return T(0);
+}
+
+}  // namespace spindrift::cubicSpline
