@@ -13,9 +13,9 @@ namespace spindrift::geometry {
 /// query visiting the 27 cells around it. Used by sampling (gap removal, Poisson disk,
 /// boundary volumes); the solver's own search lives in lib/sph.
 ///
-/// Why not sph::CellGrid: sampling queries a few million double-precision points once, at
-/// arbitrary radii up to the cell size; the solver's grid is float, rebuilt every step and
-/// tuned (Z-order, SIMD) for its one support radius. Merging them is open (issue 15).
+/// Why not sph::CellGrid: sampling keeps or drops points at distances equal to the spacing
+/// anywhere in the domain, so its neighbours must be exact in double; the solver's grid
+/// holds float coordinates, whose rounding far from the origin exceeds its cell widening.
 class PointGrid {
 public:
     /// `cellSize` (m) must be at least the largest query radius. `points` is referenced, not

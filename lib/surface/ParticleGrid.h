@@ -25,9 +25,9 @@ namespace spindrift::surface {
 /// Positions are kept in float relative to `origin` (double): a grid far from the world origin
 /// keeps its resolution.
 ///
-/// Why not sph::CellGrid: the scalar fields gather candidates by rows of cells over a
-/// dense, bounded box (contiguous index runs, in ascending order, for bit-identical sums
-/// across blocks); the solver's grid is hashed and unbounded. Merging them is open (issue 15).
+/// Why not sph::CellGrid: a block's candidates must come as ascending contiguous runs for
+/// bit-identical sums where blocks share vertices, which needs this dense, caller-sized,
+/// cell-major box; the solver's cells are hashed and Z-ordered, its box the particles'.
 class ParticleGrid {
 public:
     /// Bins `n` particles (world coordinates, m, any stride-1 arrays) into `dims` cells of edge
