@@ -215,6 +215,21 @@ FluidProperties Case::fluidProperties() const {
     return p;
 }
 
+ParticleProperties Case::particleProperties() const {
+    if (!findDict("constant/particleProperties")) {
+        throw Error(path("constant/particleProperties").string() +
+                    ": no such file (run sphSample, which writes it)");
+    }
+    return ParticleProperties(dict("constant/particleProperties"));
+}
+
+std::optional<ParticleProperties> Case::findParticleProperties() const {
+    if (const Dictionary* d = findDict("constant/particleProperties")) {
+        return ParticleProperties(*d);
+    }
+    return std::nullopt;
+}
+
 std::vector<Instant> Case::times() const {
     return listTimeFolders(root_);
 }

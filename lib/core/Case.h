@@ -5,6 +5,7 @@
 #include "core/Dictionary.h"
 #include "core/FieldIO.h"
 #include "core/FluidProperties.h"
+#include "core/ParticleProperties.h"
 #include "core/TimeFolders.h"
 #include "core/TimeName.h"
 #include "core/TimeSelector.h"
@@ -139,6 +140,11 @@ public:
     /// `constant/fluidProperties`, read and checked whole (unknown keys are an Error);
     /// required: an Error naming the file when it is missing.
     FluidProperties fluidProperties() const;
+    /// `constant/particleProperties` (sphSample's record): required, an Error naming the
+    /// file when it is missing ("run sphSample").
+    ParticleProperties particleProperties() const;
+    /// The same, or nothing for a case without the file.
+    std::optional<ParticleProperties> findParticleProperties() const;
 
     /// Every time folder, sorted by value, 0 included.
     std::vector<Instant> times() const;

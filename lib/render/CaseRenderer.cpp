@@ -127,14 +127,10 @@ CaseRenderer::CaseRenderer(const Case& run, RenderSettings settings)
 
 std::vector<geometry::TriangleMesh> CaseRenderer::boundaryMeshes(double t) {
     if (boundary_.empty()) {
-        const Dictionary* props = run_.findDict("constant/particleProperties");
-        const Dictionary* bodies = props ? props->findDict("boundaries") : nullptr;
+        const auto props = run_.findParticleProperties();
         for (const auto& f : boundaryFiles_) {
             boundary_.push_back(geometry::PlyReader::load(f));
-            const Dictionary* body = bodies ? bodies->findDict(f.stem().string()) : nullptr;
-            const Dictionary* motion = body ? body->findDict("motion") : nullptr;
-            boundaryMotion_.push_back(motion && motion->found("type") ? Motion::fromDict(*motion)
-                                                                      : Motion());
+            boundaryMotion_.push_back(props ? props->motion(f.stem().string()) : Motion());
         }
     }
     std::vector<geometry::TriangleMesh> out = boundary_;
@@ -160,14 +156,12 @@ float CaseRenderer::particleRadius(float configured, const std::string& key) con
     if (configured > 0.0f) {
         return configured;
     }
-    if (const Dictionary* p = run_.findDict("constant/particleProperties")) {
-        if (p->found("particleSpacing")) {
-            return 0.5f * p->get<float>("particleSpacing");
-        }
+    if (const auto p = run_.findParticleProperties()) {
+        return 0.5f * static_cast<float>(p->spacing());
     }
     throw Error(run_.path("system/renderDict").string() + ": " + key +
-                ": no radius given and no particleSpacing in constant/particleProperties to take "
-                "half of; give the particle radius (m)");
+                ": no radius given and no constant/particleProperties to take half the spacing "
+                "of; give the particle radius (m)");
 }
 
 std::vector<fs::path> CaseRenderer::surfaceMeshes(const Instant& t) const {

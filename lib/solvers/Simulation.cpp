@@ -90,7 +90,9 @@ struct Walls {
     sph::ParticleSet particles{"boundary", sph::ParticleSet::Kind::boundary};
     std::vector<Motion> motions;
 };
-Walls readWalls(const Case& c, const Dictionary& particles, std::vector<std::string>& names) {
+Walls readWalls(const Case& c,
+                const ParticleProperties& particles,
+                std::vector<std::string>& names) {
     const auto boundaryDir = c.path("constant/boundary");
     std::vector<std::filesystem::path> dirs;
     if (std::filesystem::is_directory(boundaryDir)) {
@@ -101,7 +103,6 @@ Walls readWalls(const Case& c, const Dictionary& particles, std::vector<std::str
         }
     }
     std::sort(dirs.begin(), dirs.end());
-    const Dictionary* motionsDict = particles.findDict("boundaries");
     Walls walls;
     walls.particles.addScalar("volume");
     walls.particles.addVector("normals");
@@ -121,12 +122,7 @@ Walls readWalls(const Case& c, const Dictionary& particles, std::vector<std::str
         part.addLabel("body", static_cast<Index>(names.size()), false);
         part.resize(w.size());
         walls.particles.append(part);
-        Motion m;
-        const Dictionary* md = motionsDict ? motionsDict->findDict(name) : nullptr;
-        if (md && md->findDict("motion")) {
-            m = Motion::fromDict(md->subDict("motion"));
-        }
-        walls.motions.push_back(m);
+        walls.motions.push_back(particles.motion(name));
         names.push_back(name);
     }
     return walls;
@@ -194,12 +190,9 @@ void Simulation::readCase(const models::FluidModelRegistry* models) {
     const StartState start = selectStart(case_, control_, startName_);
 
     // Constants of the case.
-    const Dictionary& particles = case_.dict("constant/particleProperties");
-    const double spacing = particles.getCheck<double>(
-        "particleSpacing", [](double v) { return v > 0 && std::isfinite(v); }, "a spacing > 0 (m)");
-    const double volume = particles.getCheckOrDefault<double>(
-        "particleVolume", spacing * spacing * spacing,
-        [](double v) { return v > 0 && std::isfinite(v); }, "a volume > 0 (m^3)");
+    const ParticleProperties particles = case_.particleProperties();
+    const double spacing = particles.spacing();
+    const double volume = particles.volume();
     fluidProperties_ = case_.fluidProperties();
     const Vec3d g = case_.gravity(&log_);
     const Dictionary& schemes = case_.dict("system/sphSchemes");
@@ -214,8 +207,6 @@ void Simulation::readCase(const models::FluidModelRegistry* models) {
     fs.gravity = g;
 
     Walls walls = readWalls(case_, particles, bodyNames_);
-    // particleProperties is sphSample's record: keys this solver does not need are fine.
-    particles.markUsed();
 
     sph::ParticleSet fluid = sph::readParticleSet(case_.path(startName_ + "/fluid"), "fluid",
                                                   sph::ParticleSet::Kind::fluid);

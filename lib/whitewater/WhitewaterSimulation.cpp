@@ -100,23 +100,18 @@ void WhitewaterSimulation::readInputs() {
 
     gravity_ = case_.gravity(&log_).cast<Real>();
 
-    const Dictionary* particles = case_.findDict("constant/particleProperties");
+    // foamDict's particleSpacing (the volume its cube), else sphSample's record.
     double volume = 0;
     if (settings_.particleSpacing > 0) {
         spacing_ = settings_.particleSpacing;
-    } else if (particles) {
-        spacing_ = particles->getCheck<Real>(
-            "particleSpacing", [](Real v) { return v > 0 && std::isfinite(v); },
-            "a spacing > 0 (m)");
+        volume = double(spacing_) * spacing_ * spacing_;
+    } else if (const auto particles = case_.findParticleProperties()) {
+        spacing_ = static_cast<Real>(particles->spacing());
+        volume = particles->volume();
     } else {
         throw Error(case_.path("system/foamDict").string() +
                     ": particleSpacing: expected it in foamDict or in "
                     "constant/particleProperties, found neither");
-    }
-    if (particles && particles->found("particleVolume") && settings_.particleSpacing <= 0) {
-        volume = particles->get<double>("particleVolume");
-    } else {
-        volume = double(spacing_) * spacing_ * spacing_;
     }
 
     // foamDict's restDensity, else the one fluid of constant/fluidProperties.

@@ -57,6 +57,44 @@ TEST(Case, DictionariesAreReadOnceRelativeToTheCase) {
     EXPECT_FALSE(run.refresh("system/controlDict"));
 }
 
+// constant/particleProperties has one reader: spacing required and checked, the volume
+// defaulting to its cube, the boundaries' motions by name, sphSample's other keys ignored.
+TEST(Case, ParticlePropertiesAreReadOnce) {
+    test::TestDir dir;
+    const Case run(dir.path());
+    EXPECT_FALSE(run.findParticleProperties());
+    try {
+        run.particleProperties();
+        FAIL();
+    } catch (const Error& e) {
+        EXPECT_EQ(std::string(e.what()), (dir / "constant" / "particleProperties").string() +
+                                             ": no such file (run sphSample, which writes it)");
+    }
+    writeText(dir / "constant" / "particleProperties",
+              "particleSpacing 0.1;\nlattice cubic;\nfluid { count 3; }\n"
+              "boundaries { tank { motion { type none; } } paddle { count 4; motion { type "
+              "constantVelocity; velocity (1 0 0); } } }\n");
+    const ParticleProperties p = run.particleProperties();
+    EXPECT_DOUBLE_EQ(p.spacing(), 0.1);
+    EXPECT_NEAR(p.volume(), 1e-3, 1e-15);
+    EXPECT_TRUE(p.motion("paddle").moving());
+    EXPECT_FALSE(p.motion("tank").moving());
+    EXPECT_FALSE(p.motion("beach").moving());
+
+    test::TestDir bad;
+    writeText(bad / "constant" / "particleProperties", "particleSpacing -1;\n");
+    try {
+        Case(bad.path()).particleProperties();
+        FAIL();
+    } catch (const Error& e) {
+        const std::string m = e.what();
+        EXPECT_NE(m.find("particleProperties:1"), std::string::npos) << m;
+        EXPECT_NE(m.find("particleSpacing: expected a spacing > 0 (m), found number -1"),
+                  std::string::npos)
+            << m;
+    }
+}
+
 TEST(Case, NotADirectory) {
     EXPECT_THROW(Case("/nonexistent/case"), Error);
 }

@@ -47,11 +47,7 @@ int main(int argc, char* argv[]) {
         const int minNeighbours = args.getOrDefault<int>("minNeighbours", 4);
         const double radiusSpacings = args.getOrDefault<double>("radius", 2.0);
         const std::string set = args.getOrDefault<std::string>("set", "fluid");
-        const Dictionary& particles = run.dict("constant/particleProperties");
-        const double spacing = particles.getCheck<double>(
-            "particleSpacing", [](double v) { return v > 0 && std::isfinite(v); },
-            "a spacing > 0 (m)");
-        particles.markUsed();
+        const double spacing = run.particleProperties().spacing();
         if (!(radiusSpacings > 0)) {
             throw Error("-radius: expected a number of spacings > 0, found " + args.get("radius"));
         }
