@@ -119,23 +119,21 @@ void WhitewaterSimulation::readInputs() {
         settings_.restDensity > 0 ? settings_.restDensity : case_.fluidProperties().restDensity();
     mass_ = static_cast<Real>(rho0 * volume);
 
-    std::string kernelType = "cubicSpline";
-    Real support = 2 * spacing_;
+    // The solver's kernel and search (sphSchemes), else the cubic spline on two spacings;
+    // foamDict's support, when given, resizes that kernel.
+    sph::Kernel kernel = sph::CubicSplineKernel(2 * spacing_);
     if (const Dictionary* schemes = case_.findDict("system/sphSchemes")) {
-        if (const Dictionary* k = schemes->findDict("kernel")) {
-            kernelType = k->getOrDefault<std::string>("type", kernelType);
-        }
-        support = sph::support(sph::makeKernel(*schemes, spacing_));
+        kernel = sph::makeKernel(*schemes, spacing_);
         if (const Dictionary* ns = schemes->findDict("neighbourSearch")) {
             searchSettings_ = sph::NeighbourSearchSettings::read(*ns);
         }
     }
     if (settings_.support > 0) {
-        support = settings_.support;
+        Dictionary kd;
+        kd.set("type", sph::kernelName(kernel));
+        kernel = *sph::kernels().create(kd, settings_.support);
     }
-    Dictionary kd;
-    kd.set("type", kernelType);
-    kernel_ = *sph::kernels().create(kd, support);
+    kernel_ = kernel;
 
     if (times_.size() < 2) {
         throw Error(case_.root().string() +
