@@ -6,14 +6,18 @@
 #include <bit>
 #include <cerrno>
 #include <charconv>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <fcntl.h>
 #include <fstream>
 #include <limits>
 #include <optional>
+#include <sstream>
 #include <sys/stat.h>
+#include <type_traits>
 #include <unistd.h>
+#include <variant>
 
 namespace spindrift {
 
@@ -467,6 +471,28 @@ FieldHeader parseFieldHeader(std::string_view bytes, const std::string& fileName
 
 namespace {
 
+// Positions reach libraries that assert or allocate by extent (Embree, OpenVDB, the grids):
+// every application refuses a non-finite or absurd one where it is read, naming the file,
+// the particle and the value.
+void checkPositions(const Field& field, const std::string& fileName) {
+    std::visit(
+        [&](const auto& v) {
+            using T = typename std::decay_t<decltype(v)>::value_type;
+            if constexpr (std::is_floating_point_v<T>) {
+                for (std::size_t k = 0; k < v.size(); ++k) {
+                    if (!(std::abs(v[k]) <= maxPositionMagnitude)) {
+                        std::ostringstream m;
+                        m << fileName << ": particle " << k / 3 << ": position component "
+                          << "xyz"[k % 3] << " = " << v[k] << ": expected a finite coordinate "
+                          << "of at most " << maxPositionMagnitude << " m in magnitude";
+                        throw Error(m.str());
+                    }
+                }
+            }
+        },
+        field.storage());
+}
+
 Field parseBody(std::string_view bytes, const FieldHeader& h, const std::string& fileName) {
     Scanner in(bytes, h, fileName, h.object);
     const int components = h.type == FieldType::vector ? 3 : 1;
@@ -500,7 +526,11 @@ Field parseBody(std::string_view bytes, const FieldHeader& h, const std::string&
     } else {
         data = readBinaryBody<double>(in, components, h.bigEndian);
     }
-    return Field(h.object, h.type, std::move(data));
+    Field field(h.object, h.type, std::move(data));
+    if (h.object == "positions" && h.type == FieldType::vector) {
+        checkPositions(field, fileName);
+    }
+    return field;
 }
 
 FieldHeader requireField(const FieldHeader& h,

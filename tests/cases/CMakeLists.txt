@@ -104,6 +104,17 @@ if(TARGET sphSample AND TARGET sphSolve AND TARGET sphSurface AND TARGET sphFoam
   set_tests_properties(waveTank PROPERTIES TIMEOUT 180 LABELS tutorial)
 endif()
 
+# A position of inf, nan or 1e30 (ascii and binary) in a time folder: sphSolve, sphSurface,
+# sphFoam, sphToVTK and sphRender each refuse it in one line naming the file and particle,
+# exit status 1, never a signal (issue 16).
+if(TARGET sphSample AND TARGET sphSolve AND TARGET sphSurface AND TARGET sphFoam
+   AND TARGET sphRender AND TARGET sphToVTK AND SPINDRIFT_PYTHON3)
+  add_test(NAME hostilePositions
+           COMMAND ${SPINDRIFT_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/hostilePositions.py
+                   ${CMAKE_BINARY_DIR}/bin ${CMAKE_SOURCE_DIR})
+  set_tests_properties(hostilePositions PROPERTIES TIMEOUT 120)
+endif()
+
 # The damBreak tutorial's Allrun (make demo) cut to 0.16 s in a copy, sample to rendered
 # PNGs and VTK/, and every .pvd series it writes opened with ParaView's PVDReader: every
 # point and array at every time against the case's field files and meshes (issue 14: the

@@ -6,8 +6,8 @@
 
 #include <cmath>
 #include <cstring>
-#include <limits>
 #include <fstream>
+#include <limits>
 #include <random>
 
 namespace spindrift {
@@ -104,7 +104,9 @@ TEST(FieldIO, AsciiKeepsSpecialValues) {
     const float inf = std::numeric_limits<float>::infinity();
     const std::vector<float> f{std::numeric_limits<float>::denorm_min(),
                                std::numeric_limits<float>::max(),
-                               -std::numeric_limits<float>::min(), inf, -inf,
+                               -std::numeric_limits<float>::min(),
+                               inf,
+                               -inf,
                                std::numeric_limits<float>::quiet_NaN()};
     writeField(dir / "f", Field::scalars("f", f), {FieldFormat::ascii, 9, ""});
     const std::vector<float> back = readField(dir / "f").values<float>();
@@ -282,6 +284,17 @@ INSTANTIATE_TEST_SUITE_P(
                   "11: U: expected ')' after the 24 bytes of binary data of the list that "
                   "starts here, found byte 0x00 (a wrong count or arch?)"},
         Malformed{"trailingGarbage", "14: rho: unexpected 'junk' after the end of the list"},
+        // Positions reach Embree, OpenVDB and the grids: non-finite or absurd ones are
+        // refused where every application reads them (issue 16: an inf aborted sphRender).
+        Malformed{"positionsInf",
+                  " particle 1: position component y = inf: expected a finite coordinate of "
+                  "at most 1e+09 m in magnitude"},
+        Malformed{"positionsHuge",
+                  " particle 2: position component x = 1e+30: expected a finite coordinate of "
+                  "at most 1e+09 m in magnitude"},
+        Malformed{"positionsNaN",
+                  " particle 1: position component z = nan: expected a finite coordinate of "
+                  "at most 1e+09 m in magnitude"},
         Malformed{"unterminatedComment", "12: rho: unterminated /* comment"},
         Malformed{"labelTooBig", "11: id: value 1 of 2 is out of range for a 32-bit label"},
         Malformed{"labelFloat", "11: id: expected an integer for value 1 of 2, found '1.5'"},
