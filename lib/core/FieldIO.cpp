@@ -480,7 +480,7 @@ void checkPositions(const Field& field, const std::string& fileName) {
             using T = typename std::decay_t<decltype(v)>::value_type;
             if constexpr (std::is_floating_point_v<T>) {
                 for (std::size_t k = 0; k < v.size(); ++k) {
-                    if (!(std::abs(v[k]) <= maxPositionMagnitude)) {
+                    if (!admissibleCoordinate(v[k])) {
                         std::ostringstream m;
                         m << fileName << ": particle " << k / 3 << ": position component "
                           << "xyz"[k % 3] << " = " << v[k] << ": expected a finite coordinate "

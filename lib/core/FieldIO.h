@@ -1,6 +1,7 @@
 #pragma once
 
 #include "core/Error.h"
+#include "core/PositionLimit.h"
 #include "core/Types.h"
 
 #include <cstdint>
@@ -174,11 +175,9 @@ void writeField(const std::filesystem::path& file,
 
 /// Reads a field file in the precision it was written in.
 Field readField(const std::filesystem::path& file);
-
-/// The largest coordinate a `positions` field may hold, m: every reader refuses a field
-/// object named `positions` with a non-finite component or one beyond this (an Error naming
-/// the file, the particle and the value), before it reaches a library that asserts.
-inline constexpr double maxPositionMagnitude = 1e9;
+/// A field object named `positions` is checked as it is read: a non-finite component, or
+/// one beyond maxPositionMagnitude (core/PositionLimit.h), is an Error naming the file, the
+/// particle and the value.
 /// Parses the bytes of a field file; `fileName` is used in messages.
 Field parseField(std::string_view bytes, const std::string& fileName);
 /// Parses only the header. Throws Error for a missing or malformed FoamFile header, and for

@@ -1,11 +1,13 @@
 #include "geometry/TriangleMesh.h"
 
 #include "core/Error.h"
+#include "core/PositionLimit.h"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <map>
+#include <sstream>
 #include <unordered_map>
 
 // The mesh itself: checks, transforms, measures. Its files: MeshImport.cpp (load) and
@@ -21,6 +23,18 @@ void TriangleMesh::checkConsistent(const std::string& what) const {
                 throw Error::at({what, 0}, "",
                                 "triangle " + std::to_string(t) + " has vertex index " +
                                     std::to_string(k) + ", expected 0.." + std::to_string(n - 1));
+            }
+        }
+    }
+    for (std::size_t v = 0; v < vertices.size(); ++v) {
+        for (int c = 0; c < 3; ++c) {
+            if (!admissibleCoordinate(vertices[v][c])) {
+                std::ostringstream m;
+                m << "vertex " << v << ": component "
+                  << "xyz"[c] << " = " << vertices[v][c]
+                  << ": expected a finite coordinate of at most " << maxPositionMagnitude
+                  << " m in magnitude";
+                throw Error::at({what, 0}, "", m.str());
             }
         }
     }

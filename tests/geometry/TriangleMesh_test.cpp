@@ -155,6 +155,22 @@ TEST(TriangleMesh, ChecksIndices) {
               "mesh: triangle 3 has vertex index 8, expected 0..7");
 }
 
+// A vertex at inf, nan or 1e30 in an imported mesh is refused with the file, before OpenVDB
+// or Embree see it (issue 16: a mesh vertex at 1e30 made sphSample allocate until killed).
+TEST(TriangleMesh, NonFiniteOrAbsurdVerticesAreRefused) {
+    TestDir dir;
+    for (const char* bad : {"inf", "nan", "1e30"}) {
+        const auto file = dir / (std::string("bad_") + (bad[0] == '1' ? "huge" : bad) + ".obj");
+        std::ofstream(file) << "v 0 0 0\nv 1 0 0\nv 0 " << bad << " 0\nv 0 0 1\n"
+                            << "f 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n";
+        const std::string e = errorOf([&] { TriangleMesh::load(file); });
+        EXPECT_EQ(e.rfind(file.string() + ": vertex ", 0), 0u) << e;
+        // (which vertex and component: assimp's import may reorder and spread a NaN)
+        EXPECT_NE(e.find("expected a finite coordinate of at most 1e+09 m"), std::string::npos)
+            << e;
+    }
+}
+
 TEST(TriangleMesh, AppendKeepsSharedAttributes) {
     TriangleMesh a = unitCube();
     a.attributes["speed"] = std::vector<float>(8, 1.0f);
