@@ -148,6 +148,61 @@ float waterLobe(const Vec3f& nf, const Vec3f& l, const Vec3f& dir, float shinine
     return (shininess + 8.0f) / (8.0f * std::numbers::pi_v<float>)*std::pow(cosH, shininess);
 }
 
+/// A single ray from `org` along `dir` up to `tMax` for the geometries of `mask`.
+RTCRay singleRay(const Vec3f& org, const Vec3f& dir, float tMax, unsigned mask) {
+    RTCRay r;
+    r.org_x = org.x();
+    r.org_y = org.y();
+    r.org_z = org.z();
+    r.dir_x = dir.x();
+    r.dir_y = dir.y();
+    r.dir_z = dir.z();
+    r.tnear = 0.0f;
+    r.tfar = tMax;
+    r.time = 0.0f;
+    r.mask = mask;
+    r.id = 0;
+    r.flags = 0;
+    return r;
+}
+
+/// singleRay for the visible scene, with an empty hit record for rtcIntersect1.
+RTCRayHit singleRayHit(const Vec3f& org, const Vec3f& dir, float tMax) {
+    RTCRayHit rh;
+    rh.ray = singleRay(org, dir, tMax, Scene::visibleMask);
+    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+    rh.hit.primID = RTC_INVALID_GEOMETRY_ID;
+    rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+    return rh;
+}
+
+/// Where Embree left one ray's hit, read in place by fillHit: lane `i` of a packet, or a single
+/// ray's record. (Copying the fields into a struct or a Vec3f for the call stalled the loads on
+/// the stores.)
+struct PacketLane {
+    const RTCRayHit16& rh;
+    int i;
+    float t() const { return rh.ray.tfar[i]; }
+    unsigned geom() const { return rh.hit.geomID[i]; }
+    unsigned prim() const { return rh.hit.primID[i]; }
+    float u() const { return rh.hit.u[i]; }
+    float v() const { return rh.hit.v[i]; }
+    float ngx() const { return rh.hit.Ng_x[i]; }
+    float ngy() const { return rh.hit.Ng_y[i]; }
+    float ngz() const { return rh.hit.Ng_z[i]; }
+};
+struct SingleHit {
+    const RTCRayHit& rh;
+    float t() const { return rh.ray.tfar; }
+    unsigned geom() const { return rh.hit.geomID; }
+    unsigned prim() const { return rh.hit.primID; }
+    float u() const { return rh.hit.u; }
+    float v() const { return rh.hit.v; }
+    float ngx() const { return rh.hit.Ng_x; }
+    float ngy() const { return rh.hit.Ng_y; }
+    float ngz() const { return rh.hit.Ng_z; }
+};
+
 }  // namespace
 
 /// What a ray hit. Left uninitialised on purpose (a packet holds 16 of them per sample):
@@ -201,17 +256,11 @@ void Renderer::setLevelSet(const LevelSetSurface* levelSet, int material) {
     }
 }
 
-void Renderer::fillHit(const Vec3f& org,
-                       const Vec3f& dir,
-                       float t,
-                       unsigned geom,
-                       unsigned prim,
-                       float u,
-                       float v,
-                       float ngx,
-                       float ngy,
-                       float ngz,
-                       Hit& h) const {
+template <class EmbreeHit>
+void Renderer::fillHit(const Vec3f& org, const Vec3f& dir, const EmbreeHit& e, Hit& h) const {
+    const float t = e.t();
+    const unsigned geom = e.geom();
+    const unsigned prim = e.prim();
     h.t = t;
     h.geom = geom;
     h.prim = prim;
@@ -222,15 +271,16 @@ void Renderer::fillHit(const Vec3f& org,
     h.albedo = g.colours.empty() ? m.colour : g.colours[prim];
     switch (g.kind) {
         case Scene::Kind::mesh: {
-            // Embree's Ng is (v1 - v0) x (v2 - v0): no vertex needs to be read. (Passed as
-            // floats: a Vec3f built from them by the caller stalls its load on the stores.)
-            const Vec3f ng(ngx, ngy, ngz);
+            // Embree's Ng is (v1 - v0) x (v2 - v0): no vertex needs to be read.
+            const Vec3f ng(e.ngx(), e.ngy(), e.ngz());
             const float len = ng.norm();
             h.ng = len > 0.0f ? Vec3f(ng / len) : Vec3f(-dir);
             h.n = h.ng;
             if (!g.cornerNormals.empty()) {
                 // Embree's barycentrics: p = (1 - u - v) v0 + u v1 + v v2.
                 const std::uint32_t* c = g.cornerNormals.data() + 3 * std::size_t(prim);
+                const float u = e.u();
+                const float v = e.v();
                 const Vec3f n = (1.0f - u - v) * OctahedralNormal::decode(c[0]) +
                                 u * OctahedralNormal::decode(c[1]) +
                                 v * OctahedralNormal::decode(c[2]);
@@ -257,28 +307,12 @@ void Renderer::fillHit(const Vec3f& org,
 }
 
 bool Renderer::intersect(const Vec3f& org, const Vec3f& dir, float tMax, Hit& h, Context& c) const {
-    RTCRayHit rh;
-    rh.ray.org_x = org.x();
-    rh.ray.org_y = org.y();
-    rh.ray.org_z = org.z();
-    rh.ray.dir_x = dir.x();
-    rh.ray.dir_y = dir.y();
-    rh.ray.dir_z = dir.z();
-    rh.ray.tnear = 0.0f;
-    rh.ray.tfar = tMax;
-    rh.ray.time = 0.0f;
-    rh.ray.mask = Scene::visibleMask;
-    rh.ray.id = 0;
-    rh.ray.flags = 0;
-    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-    rh.hit.primID = RTC_INVALID_GEOMETRY_ID;
-    rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+    RTCRayHit rh = singleRayHit(org, dir, tMax);
     scene_.intersect(&c.embree, rh);
     ++c.stats.secondaryRays;
     bool hit = false;
     if (rh.hit.geomID != RTC_INVALID_GEOMETRY_ID) {
-        fillHit(org, dir, rh.ray.tfar, rh.hit.geomID, rh.hit.primID, rh.hit.u, rh.hit.v,
-                rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z, h);
+        fillHit(org, dir, SingleHit{rh}, h);
         hit = true;
     }
     if (levelSet_ && traceLevelSet(org, dir, hit ? h.t : tMax, h, c)) {
@@ -311,20 +345,7 @@ bool Renderer::sunVisible(const Vec3f& p, const Vec3f& n, Context& c) const {
         return true;
     }
     const Vec3f& l = environment_.sunDirection();
-    RTCRay r;
-    const Vec3f o = p + epsilon_ * n;
-    r.org_x = o.x();
-    r.org_y = o.y();
-    r.org_z = o.z();
-    r.dir_x = l.x();
-    r.dir_y = l.y();
-    r.dir_z = l.z();
-    r.tnear = 0.0f;
-    r.tfar = inf;
-    r.time = 0.0f;
-    r.mask = Scene::shadowMask;
-    r.id = 0;
-    r.flags = 0;
+    RTCRay r = singleRay(p + epsilon_ * n, l, inf, Scene::shadowMask);
     scene_.occluded(&c.embree, r);
     ++c.stats.shadowRays;
     return r.tfar >= 0.0f;
@@ -513,22 +534,7 @@ void Renderer::renderTile(
                         if (!valid[i]) {
                             continue;
                         }
-                        RTCRayHit one;
-                        one.ray.org_x = org[i].x();
-                        one.ray.org_y = org[i].y();
-                        one.ray.org_z = org[i].z();
-                        one.ray.dir_x = dir[i].x();
-                        one.ray.dir_y = dir[i].y();
-                        one.ray.dir_z = dir[i].z();
-                        one.ray.tnear = 0.0f;
-                        one.ray.tfar = inf;
-                        one.ray.time = 0.0f;
-                        one.ray.mask = Scene::visibleMask;
-                        one.ray.id = 0;
-                        one.ray.flags = 0;
-                        one.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-                        one.hit.primID = RTC_INVALID_GEOMETRY_ID;
-                        one.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+                        RTCRayHit one = singleRayHit(org[i], dir[i], inf);
                         scene_.intersect(&c.coherent, one);
                         rh.ray.tfar[i] = one.ray.tfar;
                         rh.hit.geomID[i] = one.hit.geomID;
@@ -567,9 +573,7 @@ void Renderer::renderTile(
                     }
                     ++c.stats.cameraRays;
                     if (rh.hit.geomID[i] != RTC_INVALID_GEOMETRY_ID) {
-                        fillHit(org[i], dir[i], rh.ray.tfar[i], rh.hit.geomID[i], rh.hit.primID[i],
-                                rh.hit.u[i], rh.hit.v[i], rh.hit.Ng_x[i], rh.hit.Ng_y[i],
-                                rh.hit.Ng_z[i], hits[i]);
+                        fillHit(org[i], dir[i], PacketLane{rh, i}, hits[i]);
                         hit[i] = true;
                     }
                     if (levelSet_ &&

@@ -101,17 +101,9 @@ private:
                 float weight,
                 int sunVisibility,
                 Context& c) const;
-    void fillHit(const Vec3f& org,
-                 const Vec3f& dir,
-                 float t,
-                 unsigned geom,
-                 unsigned prim,
-                 float u,
-                 float v,
-                 float ngx,
-                 float ngy,
-                 float ngz,
-                 Hit& h) const;
+    /// Fills `h` from Embree's record `e` of a hit on the scene (PacketLane or SingleHit).
+    template <class EmbreeHit>
+    void fillHit(const Vec3f& org, const Vec3f& dir, const EmbreeHit& e, Hit& h) const;
     void renderTile(const Camera& camera, int tx, int ty, RenderOutput& out, Context& c) const;
 
     const Scene& scene_;
