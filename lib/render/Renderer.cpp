@@ -176,6 +176,17 @@ RTCRayHit singleRayHit(const Vec3f& org, const Vec3f& dir, float tMax) {
     return rh;
 }
 
+/// Lane `i` of a 16-ray packet: a ray for the geometries of `mask` up to `tMax` (-inf leaves the
+/// lane inactive). Its origin and direction are the caller's to set.
+void initLane(RTCRay16& r, int i, float tMax, unsigned mask) {
+    r.tnear[i] = 0.0f;
+    r.tfar[i] = tMax;
+    r.mask[i] = mask;
+    r.time[i] = 0.0f;
+    r.id[i] = unsigned(i);
+    r.flags[i] = 0;
+}
+
 /// Where Embree left one ray's hit, read in place by fillHit: lane `i` of a packet, or a single
 /// ray's record. (Copying the fields into a struct or a Vec3f for the call stalled the loads on
 /// the stores.)
@@ -218,7 +229,6 @@ struct Renderer::Hit {
     Vec3f albedo;
 };
 
-/// Per-thread state: the Embree context and counters.
 /// Per-thread state: Embree contexts and counters. Camera rays of a 4 x 4 block and their
 /// shadow rays are coherent, which Embree's packet traversal exploits when told so.
 struct Renderer::Context {
@@ -462,243 +472,301 @@ Vec3f Renderer::shade(const Hit& h,
     return L;
 }
 
+/// The tile renderTile works on: pixels [x0, x1) x [y0, y1) of `camera`'s image, and the sample
+/// pattern, set up once per tile rather than per ray.
+struct Renderer::Tile {
+    Tile(const Camera& c, int samples, int tx, int ty, int size)
+        : camera(c)
+        , pattern(samples)
+        , x0(tx * size)
+        , y0(ty * size)
+        , x1(std::min(c.width(), x0 + size))
+        , y1(std::min(c.height(), y0 + size)) {}
+
+    const Camera& camera;
+    SamplePattern pattern;
+    int x0;
+    int y0;
+    int x1;
+    int y1;
+};
+
+/// One sample of a 4 x 4 block of pixels (top-left pixel bx, by) on its way through
+/// renderBlock: the camera rays, what they hit, the volume in front of the hits and the sun's
+/// visibility there. A lane whose pixel lies outside the tile is invalid: it gets a finite ray
+/// that is never traced, and nothing else reads it.
+struct Renderer::Packet {
+    Packet(int x, int y) : bx(x), by(y) {}
+    int px(int i) const { return bx + i % packetSide; }
+    int py(int i) const { return by + i / packetSide; }
+
+    int bx;
+    int by;
+    alignas(64) int valid[packetSize];
+    alignas(64) RTCRayHit16 rh;
+    Vec3f org[packetSize];
+    Vec3f dir[packetSize];
+    float vrow[packetSize];  ///< the sample's image row fraction (0 top, 1 bottom)
+    Rng rngs[packetSize];
+    Hit hits[packetSize];
+    bool hit[packetSize];
+    Vec3f Lvol[packetSize];      ///< the volume's radiance in front of the hit (or to infinity)
+    Vec3f Tvol[packetSize];      ///< and its transmittance
+    bool shadeIt[packetSize];    ///< valid, and not behind an opaque volume
+    int visibility[packetSize];  ///< the sun at the hit: 1 seen, 0 not, -1 unknown (shade asks)
+};
+
 void Renderer::renderTile(
     const Camera& camera, int tx, int ty, RenderOutput& out, Context& c) const {
-    const int W = camera.width();
-    const int H = camera.height();
-    const int ts = options_.tileSize;
-    const int x0 = tx * ts;
-    const int y0 = ty * ts;
-    const int x1 = std::min(W, x0 + ts);
-    const int y1 = std::min(H, y0 + ts);
+    const Tile tile(camera, options_.samples, tx, ty, options_.tileSize);
+    for (int by = tile.y0; by < tile.y1; by += packetSide) {
+        for (int bx = tile.x0; bx < tile.x1; bx += packetSide) {
+            renderBlock(tile, bx, by, out, c);
+        }
+    }
+}
+
+void Renderer::renderBlock(const Tile& tile, int bx, int by, RenderOutput& out, Context& c) const {
     const int n = options_.samples;
+    Vec3f sum[packetSize];
+    float alpha[packetSize];
+    for (int i = 0; i < packetSize; ++i) {
+        sum[i].setZero();
+        alpha[i] = 0.0f;
+    }
+    for (int s = 0; s < n; ++s) {
+        Packet p(bx, by);
+        aimCameraRays(tile, s, p);
+        traceCameraRays(p, c);
+        findHits(p, c);
+        if (s == 0) {
+            recordFirstHits(p, tile.camera.width(), out);
+        }
+        lookThroughVolume(p, c);
+        if (options_.packets && environment_.sun().shadows) {
+            traceShadowRays(p, c);
+        }
+        shadePacket(p, sum, alpha, c);
+    }
     const float invN = 1.0f / float(n);
-    const Vec3f& l = environment_.sunDirection();
-    const bool sunShadows = environment_.sun().shadows;
-    const SamplePattern pattern(n);
+    const int W = tile.camera.width();
+    for (int i = 0; i < packetSize; ++i) {
+        const int px = bx + i % packetSide;
+        const int py = by + i / packetSide;
+        if (px < tile.x1 && py < tile.y1) {
+            out.image.at(px, py) = sum[i] * invN;
+            out.image.alpha()[std::size_t(py) * W + px] = alpha[i] * invN;
+        }
+    }
+}
 
-    for (int by = y0; by < y1; by += packetSide) {
-        for (int bx = x0; bx < x1; bx += packetSide) {
-            Vec3f sum[packetSize];
-            float alpha[packetSize];
-            for (int i = 0; i < packetSize; ++i) {
-                sum[i].setZero();
-                alpha[i] = 0.0f;
-            }
-            for (int s = 0; s < n; ++s) {
-                alignas(64) int valid[packetSize];
-                alignas(64) RTCRayHit16 rh;
-                Vec3f org[packetSize];
-                Vec3f dir[packetSize];
-                float vrow[packetSize];
-                Rng rngs[packetSize];
-                alignas(64) float sx[packetSize];
-                alignas(64) float sy[packetSize];
-                for (int i = 0; i < packetSize; ++i) {
-                    const int px = bx + i % packetSide;
-                    const int py = by + i / packetSide;
-                    valid[i] = px < x1 && py < y1 ? -1 : 0;
-                    rh.ray.tnear[i] = 0.0f;
-                    rh.ray.tfar[i] = valid[i] ? inf : -inf;
-                    rh.ray.mask[i] = Scene::visibleMask;
-                    rh.ray.time[i] = 0.0f;
-                    rh.ray.id[i] = unsigned(i);
-                    rh.ray.flags[i] = 0;
-                    rh.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
-                    rh.hit.primID[i] = RTC_INVALID_GEOMETRY_ID;
-                    rh.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
-                    float dx = 0.5f;
-                    float dy = 0.5f;
-                    if (valid[i]) {
-                        const std::uint64_t pixel =
-                            std::uint64_t(py) * std::uint64_t(W) + std::uint64_t(px);
-                        rngs[i] =
-                            Rng(pixel * 0x9E3779B97F4A7C15ULL + std::uint64_t(s), options_.seed);
-                        pattern.position(s, rngs[i], options_.jitter, dx, dy);
-                    }
-                    // A lane outside the tile gets a ray too (a finite one, never traced).
-                    sx[i] = float(px) + dx;
-                    sy[i] = float(py) + dy;
-                    vrow[i] = sy[i] / float(H);
-                }
-                camera.generateRays16(sx, sy, rh.ray.org_x, rh.ray.org_y, rh.ray.org_z,
-                                      rh.ray.dir_x, rh.ray.dir_y, rh.ray.dir_z);
-                for (int i = 0; i < packetSize; ++i) {
-                    org[i] = Vec3f(rh.ray.org_x[i], rh.ray.org_y[i], rh.ray.org_z[i]);
-                    dir[i] = Vec3f(rh.ray.dir_x[i], rh.ray.dir_y[i], rh.ray.dir_z[i]);
-                }
-                if (options_.packets) {
-                    scene_.intersect16(valid, &c.coherent, rh);
-                } else {
-                    for (int i = 0; i < packetSize; ++i) {
-                        if (!valid[i]) {
-                            continue;
-                        }
-                        RTCRayHit one = singleRayHit(org[i], dir[i], inf);
-                        scene_.intersect(&c.coherent, one);
-                        rh.ray.tfar[i] = one.ray.tfar;
-                        rh.hit.geomID[i] = one.hit.geomID;
-                        rh.hit.primID[i] = one.hit.primID;
-                        rh.hit.u[i] = one.hit.u;
-                        rh.hit.v[i] = one.hit.v;
-                        rh.hit.Ng_x[i] = one.hit.Ng_x;
-                        rh.hit.Ng_y[i] = one.hit.Ng_y;
-                        rh.hit.Ng_z[i] = one.hit.Ng_z;
-                    }
-                }
+void Renderer::aimCameraRays(const Tile& tile, int s, Packet& p) const {
+    const int W = tile.camera.width();
+    const int H = tile.camera.height();
+    RTCRayHit16& rh = p.rh;
+    alignas(64) float sx[packetSize];
+    alignas(64) float sy[packetSize];
+    for (int i = 0; i < packetSize; ++i) {
+        const int px = p.px(i);
+        const int py = p.py(i);
+        p.valid[i] = px < tile.x1 && py < tile.y1 ? -1 : 0;
+        initLane(rh.ray, i, p.valid[i] ? inf : -inf, Scene::visibleMask);
+        rh.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
+        rh.hit.primID[i] = RTC_INVALID_GEOMETRY_ID;
+        rh.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
+        float dx = 0.5f;
+        float dy = 0.5f;
+        if (p.valid[i]) {
+            const std::uint64_t pixel = std::uint64_t(py) * std::uint64_t(W) + std::uint64_t(px);
+            p.rngs[i] = Rng(pixel * 0x9E3779B97F4A7C15ULL + std::uint64_t(s), options_.seed);
+            tile.pattern.position(s, p.rngs[i], options_.jitter, dx, dy);
+        }
+        // A lane outside the tile gets a ray too (a finite one, never traced).
+        sx[i] = float(px) + dx;
+        sy[i] = float(py) + dy;
+        p.vrow[i] = sy[i] / float(H);
+    }
+    tile.camera.generateRays16(sx, sy, rh.ray.org_x, rh.ray.org_y, rh.ray.org_z, rh.ray.dir_x,
+                               rh.ray.dir_y, rh.ray.dir_z);
+    for (int i = 0; i < packetSize; ++i) {
+        p.org[i] = Vec3f(rh.ray.org_x[i], rh.ray.org_y[i], rh.ray.org_z[i]);
+        p.dir[i] = Vec3f(rh.ray.dir_x[i], rh.ray.dir_y[i], rh.ray.dir_z[i]);
+    }
+}
 
-                // The packet's hit records (packed corner normals) are cold: ask for all of
-                // them at once, so that their cache misses overlap instead of queueing.
-                for (int i = 0; i < packetSize; ++i) {
-                    if (valid[i] && rh.hit.geomID[i] != RTC_INVALID_GEOMETRY_ID) {
-                        const Scene::Geometry& g = scene_.geometry(rh.hit.geomID[i]);
-                        if (!g.cornerNormals.empty()) {
-                            __builtin_prefetch(g.cornerNormals.data() +
-                                               3 * std::size_t(rh.hit.primID[i]));
-                        }
-                    }
-                }
-                Hit hits[packetSize];
-                bool hit[packetSize];
-                Vec3f Lvol[packetSize];
-                Vec3f Tvol[packetSize];
-                bool shadeIt[packetSize];
-                for (int i = 0; i < packetSize; ++i) {
-                    hit[i] = false;
-                    shadeIt[i] = false;
-                    Lvol[i].setZero();
-                    Tvol[i].setOnes();
-                    if (!valid[i]) {
-                        continue;
-                    }
-                    ++c.stats.cameraRays;
-                    if (rh.hit.geomID[i] != RTC_INVALID_GEOMETRY_ID) {
-                        fillHit(org[i], dir[i], PacketLane{rh, i}, hits[i]);
-                        hit[i] = true;
-                    }
-                    if (levelSet_ &&
-                        traceLevelSet(org[i], dir[i], hit[i] ? hits[i].t : inf, hits[i], c)) {
-                        hit[i] = true;
-                    }
-                    if (s == 0) {
-                        const std::size_t p =
-                            std::size_t(by + i / packetSide) * W + (bx + i % packetSide);
-                        out.depth[p] = hit[i] ? hits[i].t : inf;
-                        out.geomId[p] = hit[i] ? hits[i].geom : noHitId;
-                        out.primId[p] = hit[i] ? hits[i].prim : 0u;
-                    }
-                }
+void Renderer::traceCameraRays(Packet& p, Context& c) const {
+    if (options_.packets) {
+        scene_.intersect16(p.valid, &c.coherent, p.rh);
+        return;
+    }
+    // One by one (options.packets off, for comparison), into the packet's hit record.
+    RTCRayHit16& rh = p.rh;
+    for (int i = 0; i < packetSize; ++i) {
+        if (!p.valid[i]) {
+            continue;
+        }
+        RTCRayHit one = singleRayHit(p.org[i], p.dir[i], inf);
+        scene_.intersect(&c.coherent, one);
+        rh.ray.tfar[i] = one.ray.tfar;
+        rh.hit.geomID[i] = one.hit.geomID;
+        rh.hit.primID[i] = one.hit.primID;
+        rh.hit.u[i] = one.hit.u;
+        rh.hit.v[i] = one.hit.v;
+        rh.hit.Ng_x[i] = one.hit.Ng_x;
+        rh.hit.Ng_y[i] = one.hit.Ng_y;
+        rh.hit.Ng_z[i] = one.hit.Ng_z;
+    }
+}
 
-                if (volume_) {
-                    // One clock pair per packet: a pair per ray cost 3% of the volume's time.
-                    const auto t0 = Clock::now();
-                    for (int i = 0; i < packetSize; ++i) {
-                        if (valid[i]) {
-                            volume_->integrate(org[i], dir[i], hit[i] ? hits[i].t : inf,
-                                               rngs[i].uniform(), Lvol[i], Tvol[i],
-                                               c.stats.volumeSamples);
-                        }
-                    }
-                    c.stats.volumeSeconds += secondsSince(t0);
-                }
-                for (int i = 0; i < packetSize; ++i) {
-                    // Behind an opaque volume the surface cannot be seen: skip its shading.
-                    shadeIt[i] = valid[i] && Tvol[i].maxCoeff() > 0.0f;
-                }
-
-                // The sun's shadow rays of this packet's hits, as one packet.
-                int visibility[packetSize];
-                for (int i = 0; i < packetSize; ++i) {
-                    visibility[i] = -1;
-                }
-                if (options_.packets && sunShadows) {
-                    alignas(64) int svalid[packetSize];
-                    alignas(64) RTCRay16 sr;
-                    bool any = false;
-                    for (int i = 0; i < packetSize; ++i) {
-                        svalid[i] = 0;
-                        sr.tnear[i] = 0.0f;
-                        sr.tfar[i] = -inf;
-                        sr.mask[i] = Scene::shadowMask;
-                        sr.time[i] = 0.0f;
-                        sr.id[i] = unsigned(i);
-                        sr.flags[i] = 0;
-                        sr.org_x[i] = sr.org_y[i] = sr.org_z[i] = 0.0f;
-                        sr.dir_x[i] = l.x();
-                        sr.dir_y[i] = l.y();
-                        sr.dir_z[i] = l.z();
-                        if (!hit[i] || !shadeIt[i]) {
-                            continue;
-                        }
-                        const Hit& h = hits[i];
-                        const Material& m = scene_.material(h.material);
-                        Vec3f nf;
-                        if (m.type == Material::Type::water) {
-                            if (h.ng.dot(dir[i]) >= 0.0f) {
-                                continue;  // exiting water: no highlight, no shadow ray
-                            }
-                            nf = h.n.dot(dir[i]) < 0.0f ? h.n : h.ng;
-                            if (waterLobe(nf, l, dir[i], m.shininess, lobeCut(h.material)) <=
-                                minLobe) {
-                                visibility[i] = 0;  // no highlight to shadow
-                                continue;
-                            }
-                        } else {
-                            nf = h.n.dot(dir[i]) < 0.0f ? h.n : Vec3f(-h.n);
-                        }
-                        if (nf.dot(l) <= 0.0f ||
-                            (volume_ && volume_->sunTransmittance(h.p).maxCoeff() <= 0.0f)) {
-                            visibility[i] = 0;  // faces away from the sun, or under opaque fog
-                            continue;
-                        }
-                        const Vec3f o = h.p + epsilon_ * nf;
-                        sr.org_x[i] = o.x();
-                        sr.org_y[i] = o.y();
-                        sr.org_z[i] = o.z();
-                        sr.tfar[i] = inf;
-                        svalid[i] = -1;
-                        any = true;
-                    }
-                    if (any) {
-                        scene_.occluded16(svalid, &c.coherent, sr);
-                        for (int i = 0; i < packetSize; ++i) {
-                            if (svalid[i]) {
-                                ++c.stats.shadowRays;
-                                visibility[i] = sr.tfar[i] >= 0.0f ? 1 : 0;
-                            }
-                        }
-                    }
-                }
-
-                for (int i = 0; i < packetSize; ++i) {
-                    if (!valid[i]) {
-                        continue;
-                    }
-                    Vec3f L;
-                    float a = 1.0f;
-                    if (!shadeIt[i]) {
-                        L = Lvol[i];
-                    } else if (hit[i]) {
-                        L = Lvol[i] + Tvol[i].cwiseProduct(shade(hits[i], dir[i], 0, nullptr, 1.0f,
-                                                                 visibility[i], c));
-                    } else {
-                        L = Lvol[i] +
-                            Tvol[i].cwiseProduct(environment_.backgroundRadiance(dir[i], vrow[i]));
-                        a = 1.0f - Tvol[i].mean();
-                    }
-                    sum[i] += L;
-                    alpha[i] += a;
-                }
-            }
-            for (int i = 0; i < packetSize; ++i) {
-                const int px = bx + i % packetSide;
-                const int py = by + i / packetSide;
-                if (px < x1 && py < y1) {
-                    out.image.at(px, py) = sum[i] * invN;
-                    out.image.alpha()[std::size_t(py) * W + px] = alpha[i] * invN;
-                }
+void Renderer::findHits(Packet& p, Context& c) const {
+    const RTCRayHit16& rh = p.rh;
+    // The packet's hit records (packed corner normals) are cold: ask for all of them at once,
+    // so that their cache misses overlap instead of queueing.
+    for (int i = 0; i < packetSize; ++i) {
+        if (p.valid[i] && rh.hit.geomID[i] != RTC_INVALID_GEOMETRY_ID) {
+            const Scene::Geometry& g = scene_.geometry(rh.hit.geomID[i]);
+            if (!g.cornerNormals.empty()) {
+                __builtin_prefetch(g.cornerNormals.data() + 3 * std::size_t(rh.hit.primID[i]));
             }
         }
+    }
+    for (int i = 0; i < packetSize; ++i) {
+        p.hit[i] = false;
+        p.shadeIt[i] = false;
+        p.Lvol[i].setZero();
+        p.Tvol[i].setOnes();
+        p.visibility[i] = -1;
+        if (!p.valid[i]) {
+            continue;
+        }
+        ++c.stats.cameraRays;
+        if (rh.hit.geomID[i] != RTC_INVALID_GEOMETRY_ID) {
+            fillHit(p.org[i], p.dir[i], PacketLane{rh, i}, p.hits[i]);
+            p.hit[i] = true;
+        }
+        if (levelSet_ &&
+            traceLevelSet(p.org[i], p.dir[i], p.hit[i] ? p.hits[i].t : inf, p.hits[i], c)) {
+            p.hit[i] = true;
+        }
+    }
+}
+
+void Renderer::recordFirstHits(const Packet& p, int width, RenderOutput& out) const {
+    for (int i = 0; i < packetSize; ++i) {
+        if (!p.valid[i]) {
+            continue;
+        }
+        const std::size_t q = std::size_t(p.py(i)) * width + p.px(i);
+        out.depth[q] = p.hit[i] ? p.hits[i].t : inf;
+        out.geomId[q] = p.hit[i] ? p.hits[i].geom : noHitId;
+        out.primId[q] = p.hit[i] ? p.hits[i].prim : 0u;
+    }
+}
+
+void Renderer::lookThroughVolume(Packet& p, Context& c) const {
+    if (volume_) {
+        // One clock pair per packet: a pair per ray cost 3% of the volume's time.
+        const auto t0 = Clock::now();
+        for (int i = 0; i < packetSize; ++i) {
+            if (p.valid[i]) {
+                volume_->integrate(p.org[i], p.dir[i], p.hit[i] ? p.hits[i].t : inf,
+                                   p.rngs[i].uniform(), p.Lvol[i], p.Tvol[i],
+                                   c.stats.volumeSamples);
+            }
+        }
+        c.stats.volumeSeconds += secondsSince(t0);
+    }
+    for (int i = 0; i < packetSize; ++i) {
+        // Behind an opaque volume the surface cannot be seen: skip its shading.
+        p.shadeIt[i] = p.valid[i] && p.Tvol[i].maxCoeff() > 0.0f;
+    }
+}
+
+/// Where the sun's shadow ray of camera hit `h` starts; false where none can change its shading,
+/// with `visibility` set to 0 where no sunlight reaches it anyway (left as is where shade takes no
+/// sun at all: water seen from inside).
+bool Renderer::shadowRayOrigin(const Hit& h,
+                               const Vec3f& dir,
+                               Vec3f& origin,
+                               int& visibility) const {
+    const Vec3f& l = environment_.sunDirection();
+    const Material& m = scene_.material(h.material);
+    Vec3f nf;
+    if (m.type == Material::Type::water) {
+        if (h.ng.dot(dir) >= 0.0f) {
+            return false;  // exiting water: no highlight, no shadow ray
+        }
+        nf = h.n.dot(dir) < 0.0f ? h.n : h.ng;
+        if (waterLobe(nf, l, dir, m.shininess, lobeCut(h.material)) <= minLobe) {
+            visibility = 0;  // no highlight to shadow
+            return false;
+        }
+    } else {
+        nf = h.n.dot(dir) < 0.0f ? h.n : Vec3f(-h.n);
+    }
+    if (nf.dot(l) <= 0.0f || (volume_ && volume_->sunTransmittance(h.p).maxCoeff() <= 0.0f)) {
+        visibility = 0;  // faces away from the sun, or under opaque fog
+        return false;
+    }
+    origin = h.p + epsilon_ * nf;
+    return true;
+}
+
+void Renderer::traceShadowRays(Packet& p, Context& c) const {
+    const Vec3f& l = environment_.sunDirection();
+    alignas(64) int svalid[packetSize];
+    alignas(64) RTCRay16 sr;
+    bool any = false;
+    for (int i = 0; i < packetSize; ++i) {
+        svalid[i] = 0;
+        initLane(sr, i, -inf, Scene::shadowMask);
+        sr.org_x[i] = sr.org_y[i] = sr.org_z[i] = 0.0f;
+        sr.dir_x[i] = l.x();
+        sr.dir_y[i] = l.y();
+        sr.dir_z[i] = l.z();
+        Vec3f o;
+        if (!p.hit[i] || !p.shadeIt[i] ||
+            !shadowRayOrigin(p.hits[i], p.dir[i], o, p.visibility[i])) {
+            continue;
+        }
+        sr.org_x[i] = o.x();
+        sr.org_y[i] = o.y();
+        sr.org_z[i] = o.z();
+        sr.tfar[i] = inf;
+        svalid[i] = -1;
+        any = true;
+    }
+    if (!any) {
+        return;
+    }
+    scene_.occluded16(svalid, &c.coherent, sr);
+    for (int i = 0; i < packetSize; ++i) {
+        if (svalid[i]) {
+            ++c.stats.shadowRays;
+            p.visibility[i] = sr.tfar[i] >= 0.0f ? 1 : 0;
+        }
+    }
+}
+
+void Renderer::shadePacket(const Packet& p, Vec3f* sum, float* alpha, Context& c) const {
+    for (int i = 0; i < packetSize; ++i) {
+        if (!p.valid[i]) {
+            continue;
+        }
+        Vec3f L;
+        float a = 1.0f;
+        if (!p.shadeIt[i]) {
+            L = p.Lvol[i];
+        } else if (p.hit[i]) {
+            L = p.Lvol[i] + p.Tvol[i].cwiseProduct(
+                                shade(p.hits[i], p.dir[i], 0, nullptr, 1.0f, p.visibility[i], c));
+        } else {
+            L = p.Lvol[i] +
+                p.Tvol[i].cwiseProduct(environment_.backgroundRadiance(p.dir[i], p.vrow[i]));
+            a = 1.0f - p.Tvol[i].mean();
+        }
+        sum[i] += L;
+        alpha[i] += a;
     }
 }
 

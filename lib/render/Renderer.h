@@ -85,6 +85,8 @@ public:
 private:
     struct Hit;
     struct Context;
+    struct Tile;
+    struct Packet;
     bool intersect(const Vec3f& org, const Vec3f& dir, float tMax, Hit& h, Context& c) const;
     bool traceLevelSet(const Vec3f& org, const Vec3f& dir, float tMax, Hit& h, Context& c) const;
     bool sunVisible(const Vec3f& p, const Vec3f& n, Context& c) const;
@@ -105,6 +107,17 @@ private:
     template <class EmbreeHit>
     void fillHit(const Vec3f& org, const Vec3f& dir, const EmbreeHit& e, Hit& h) const;
     void renderTile(const Camera& camera, int tx, int ty, RenderOutput& out, Context& c) const;
+    // renderTile's steps: a 4 x 4 block of pixels, and each sample of it as a Packet of camera
+    // rays, from aiming them to adding their shaded radiance to the block's sums.
+    void renderBlock(const Tile& tile, int bx, int by, RenderOutput& out, Context& c) const;
+    void aimCameraRays(const Tile& tile, int s, Packet& p) const;
+    void traceCameraRays(Packet& p, Context& c) const;
+    void findHits(Packet& p, Context& c) const;
+    void recordFirstHits(const Packet& p, int width, RenderOutput& out) const;
+    void lookThroughVolume(Packet& p, Context& c) const;
+    bool shadowRayOrigin(const Hit& h, const Vec3f& dir, Vec3f& origin, int& visibility) const;
+    void traceShadowRays(Packet& p, Context& c) const;
+    void shadePacket(const Packet& p, Vec3f* sum, float* alpha, Context& c) const;
 
     const Scene& scene_;
     const Environment& environment_;
