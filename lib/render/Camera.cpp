@@ -20,7 +20,20 @@ void checkResolution(int width, int height) {
     }
 }
 
+/// Throws the error of camera setting `key`, whose value `found` is not `expected`.
+[[noreturn]] void rejectSetting(const char* key, const char* expected, float found) {
+    throw Error::at({}, key,
+                    std::string("expected ") + expected + ", found " + std::to_string(found));
+}
+
 }  // namespace
+
+Camera::Camera(Projection projection, int width, int height, float halfHeight)
+    : projection_(projection)
+    , width_(width)
+    , height_(height)
+    , halfHeight_(halfHeight)
+    , halfWidth_(halfHeight * float(width) / float(height)) {}
 
 void Camera::setFrame(const Vec3f& position, const Vec3f& lookAt, const Vec3f& up) {
     const Vec3f forward = lookAt - position;
@@ -45,17 +58,11 @@ Camera Camera::perspective(const Vec3f& position,
                            int height) {
     checkResolution(width, height);
     if (!(fovDegrees > 0.0f && fovDegrees < 180.0f)) {
-        throw Error::at({}, "camera/fov",
-                        "expected a vertical field of view in (0, 180) degrees, found " +
-                            std::to_string(fovDegrees));
+        rejectSetting("camera/fov", "a vertical field of view in (0, 180) degrees", fovDegrees);
     }
-    Camera c;
-    c.projection_ = Projection::perspective;
+    Camera c(Projection::perspective, width, height,
+             std::tan(0.5f * fovDegrees * std::numbers::pi_v<float> / 180.0f));
     c.setFrame(position, lookAt, up);
-    c.width_ = width;
-    c.height_ = height;
-    c.halfHeight_ = std::tan(0.5f * fovDegrees * std::numbers::pi_v<float> / 180.0f);
-    c.halfWidth_ = c.halfHeight_ * float(width) / float(height);
     return c;
 }
 
@@ -67,17 +74,10 @@ Camera Camera::orthographic(const Vec3f& position,
                             int height) {
     checkResolution(width, height);
     if (!(viewHeight > 0.0f)) {
-        throw Error::at({}, "camera/height",
-                        "expected a positive orthographic view height (m), found " +
-                            std::to_string(viewHeight));
+        rejectSetting("camera/height", "a positive orthographic view height (m)", viewHeight);
     }
-    Camera c;
-    c.projection_ = Projection::orthographic;
+    Camera c(Projection::orthographic, width, height, 0.5f * viewHeight);
     c.setFrame(position, lookAt, up);
-    c.width_ = width;
-    c.height_ = height;
-    c.halfHeight_ = 0.5f * viewHeight;
-    c.halfWidth_ = c.halfHeight_ * float(width) / float(height);
     return c;
 }
 
@@ -96,15 +96,17 @@ void Camera::generateRay(float x, float y, Vec3f& origin, Vec3f& direction) cons
 
 void Camera::generateRays16(const float* x,
                             const float* y,
-                            float* ox,
-                            float* oy,
-                            float* oz,
-                            float* dx,
-                            float* dy,
-                            float* dz) const {
+                            float* const origin[3],
+                            float* const direction[3]) const {
     // The arithmetic of generateRay, lane by lane, in loops the compiler vectorises; the square
     // roots go in a loop of their own (std::sqrt's errno path keeps a loop scalar).
     constexpr int n = 16;
+    float* ox = origin[0];
+    float* oy = origin[1];
+    float* oz = origin[2];
+    float* dx = direction[0];
+    float* dy = direction[1];
+    float* dz = direction[2];
     const float w = float(width_);
     const float h = float(height_);
     float a[n];

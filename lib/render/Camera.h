@@ -38,16 +38,12 @@ public:
     /// Ray through image position (x, y) in pixels: origin (m) and unit direction.
     void generateRay(float x, float y, Vec3f& origin, Vec3f& direction) const;
     /// generateRay for 16 image positions at once, in structure-of-arrays form (what a 16-ray
-    /// packet holds): `x`, `y` in pixels; origins `ox`, `oy`, `oz` (m) and unit directions
-    /// `dx`, `dy`, `dz`, 16 each. One SIMD pass instead of 16 calls.
+    /// packet holds): `x`, `y` in pixels; origin[c] (m) and direction[c] (unit), c = x, y, z,
+    /// each 16 floats of that component. One SIMD pass instead of 16 calls.
     void generateRays16(const float* x,
                         const float* y,
-                        float* ox,
-                        float* oy,
-                        float* oz,
-                        float* dx,
-                        float* dy,
-                        float* dz) const;
+                        float* const origin[3],
+                        float* const direction[3]) const;
 
     /// Image position (x, y) in pixels of world point `p` and its depth along `forward` (m).
     /// Returns false when the point is behind the camera (perspective) or, orthographically,
@@ -66,7 +62,7 @@ public:
     const Vec3f& up() const { return up_; }
 
 private:
-    Camera() = default;
+    Camera(Projection projection, int width, int height, float halfHeight);
     void setFrame(const Vec3f& position, const Vec3f& lookAt, const Vec3f& up);
 
     Projection projection_ = Projection::perspective;

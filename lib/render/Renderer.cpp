@@ -586,8 +586,9 @@ void Renderer::aimCameraRays(const Tile& tile, int s, Packet& p) const {
         sy[i] = float(py) + dy;
         p.vrow[i] = sy[i] / float(H);
     }
-    tile.camera.generateRays16(sx, sy, rh.ray.org_x, rh.ray.org_y, rh.ray.org_z, rh.ray.dir_x,
-                               rh.ray.dir_y, rh.ray.dir_z);
+    float* const origin[3] = {rh.ray.org_x, rh.ray.org_y, rh.ray.org_z};
+    float* const direction[3] = {rh.ray.dir_x, rh.ray.dir_y, rh.ray.dir_z};
+    tile.camera.generateRays16(sx, sy, origin, direction);
     for (int i = 0; i < packetSize; ++i) {
         p.org[i] = Vec3f(rh.ray.org_x[i], rh.ray.org_y[i], rh.ray.org_z[i]);
         p.dir[i] = Vec3f(rh.ray.dir_x[i], rh.ray.dir_y[i], rh.ray.dir_z[i]);

@@ -76,7 +76,9 @@ TEST(Camera, SixteenRaysAtOnceMatchOneByOne) {
             y[i] = 359.0f - 22.5f * float(i);
         }
         float ox[16], oy[16], oz[16], dx[16], dy[16], dz[16];
-        cam.generateRays16(x, y, ox, oy, oz, dx, dy, dz);
+        float* const origin[3] = {ox, oy, oz};
+        float* const direction[3] = {dx, dy, dz};
+        cam.generateRays16(x, y, origin, direction);
         for (int i = 0; i < 16; ++i) {
             Vec3f o;
             Vec3f d;
