@@ -17,6 +17,16 @@ constexpr float inf = std::numeric_limits<float>::infinity();
 
 }  // namespace
 
+template <class PixelFn>
+void ScreenSpaceFluid::forEachPixel(PixelFn&& f) const {
+    parallelFor(0, height_, [&](std::int64_t yy) {
+        const int y = int(yy);
+        for (int x = 0; x < width_; ++x) {
+            f(x, y, std::size_t(y) * width_ + x);
+        }
+    });
+}
+
 ScreenSpaceFluid::ScreenSpaceFluid(const Camera& camera, const ScreenSpaceSettings& settings)
     : camera_(camera)
     , settings_(settings)
@@ -141,25 +151,21 @@ void ScreenSpaceFluid::smoothCurvatureFlow() {
         return 0.5f * (dAt(x + dx, y + dy) - dAt(x - dx, y - dy));
     };
     for (int it = 0; it < settings_.smoothingIterations; ++it) {
-        parallelFor(0, height_, [&](std::int64_t yy) {
-            const int y = int(yy);
-            for (int x = 0; x < width_; ++x) {
-                const std::size_t p = std::size_t(y) * width_ + x;
-                const float z = depth_[p];
-                if (!std::isfinite(z)) {
-                    next[p] = z;
-                    continue;
-                }
-                float zx = 0.0f, zxx = 0.0f, zy = 0.0f, zyy = 0.0f;
-                derivatives(depth_, x, y, 1, 0, zx, zxx);
-                derivatives(depth_, x, y, 0, 1, zy, zyy);
-                const float w = perspective ? z : 1.0f;
-                const float D = c2 * (zx * zx + zy * zy) + c2 * c2 * w * w;
-                const float ex = 0.5f * zx * dDerivative(x, y, 1, 0) - zxx * D;
-                const float ey = 0.5f * zy * dDerivative(x, y, 0, 1) - zyy * D;
-                const float twoH = c * (ex + ey) / (D * std::sqrt(D));
-                next[p] = z - lambda * c * w * twoH;
+        forEachPixel([&](int x, int y, std::size_t p) {
+            const float z = depth_[p];
+            if (!std::isfinite(z)) {
+                next[p] = z;
+                return;
             }
+            float zx = 0.0f, zxx = 0.0f, zy = 0.0f, zyy = 0.0f;
+            derivatives(depth_, x, y, 1, 0, zx, zxx);
+            derivatives(depth_, x, y, 0, 1, zy, zyy);
+            const float w = perspective ? z : 1.0f;
+            const float D = c2 * (zx * zx + zy * zy) + c2 * c2 * w * w;
+            const float ex = 0.5f * zx * dDerivative(x, y, 1, 0) - zxx * D;
+            const float ey = 0.5f * zy * dDerivative(x, y, 0, 1) - zyy * D;
+            const float twoH = c * (ex + ey) / (D * std::sqrt(D));
+            next[p] = z - lambda * c * w * twoH;
         });
         depth_.swap(next);
     }
@@ -194,35 +200,32 @@ void ScreenSpaceFluid::smoothBilateral() {
     const auto pass = [&](const std::vector<float>& src, std::vector<float>& dst,
                           const std::vector<float>& srcT, std::vector<float>& dstT,
                           bool horizontal) {
-        parallelFor(0, height_, [&](std::int64_t y) {
-            for (int x = 0; x < width_; ++x) {
-                const std::size_t p = std::size_t(y) * width_ + x;
-                const float z = src[p];
-                float sumT = 0.0f;
-                float wT = 0.0f;
-                float sum = 0.0f;
-                float wsum = 0.0f;
-                for (int o = -k; o <= k; ++o) {
-                    const int xx = horizontal ? x + o : x;
-                    const int yy = horizontal ? int(y) : int(y) + o;
-                    if (xx < 0 || yy < 0 || xx >= width_ || yy >= height_) {
-                        continue;
-                    }
-                    const std::size_t q = std::size_t(yy) * width_ + xx;
-                    const float ws = weights[std::abs(o)];
-                    sumT += ws * srcT[q];
-                    wT += ws;
-                    if (!std::isfinite(z) || !std::isfinite(src[q])) {
-                        continue;
-                    }
-                    const float dz = (src[q] - z) / sigmaR;
-                    const float w = ws * std::exp(-0.5f * dz * dz);
-                    sum += w * src[q];
-                    wsum += w;
+        forEachPixel([&](int x, int y, std::size_t p) {
+            const float z = src[p];
+            float sumT = 0.0f;
+            float wT = 0.0f;
+            float sum = 0.0f;
+            float wsum = 0.0f;
+            for (int o = -k; o <= k; ++o) {
+                const int xx = horizontal ? x + o : x;
+                const int yy = horizontal ? y : y + o;
+                if (xx < 0 || yy < 0 || xx >= width_ || yy >= height_) {
+                    continue;
                 }
-                dst[p] = std::isfinite(z) && wsum > 0.0f ? sum / wsum : z;
-                dstT[p] = wT > 0.0f ? sumT / wT : srcT[p];
+                const std::size_t q = std::size_t(yy) * width_ + xx;
+                const float ws = weights[std::abs(o)];
+                sumT += ws * srcT[q];
+                wT += ws;
+                if (!std::isfinite(z) || !std::isfinite(src[q])) {
+                    continue;
+                }
+                const float dz = (src[q] - z) / sigmaR;
+                const float w = ws * std::exp(-0.5f * dz * dz);
+                sum += w * src[q];
+                wsum += w;
             }
+            dst[p] = std::isfinite(z) && wsum > 0.0f ? sum / wsum : z;
+            dstT[p] = wT > 0.0f ? sumT / wT : srcT[p];
         });
     };
     for (int it = 0; it < settings_.smoothingIterations; ++it) {
@@ -250,85 +253,81 @@ void ScreenSpaceFluid::shade(Image& image,
     const Vec3f& l = env.sunDirection();
     const float shininess = m.shininess;
     const float f0 = std::pow((m.ior - 1.0f) / (m.ior + 1.0f), 2.0f);
-    parallelFor(0, height_, [&](std::int64_t yy) {
-        const int y = int(yy);
-        for (int x = 0; x < width_; ++x) {
-            const std::size_t p = std::size_t(y) * width_ + x;
-            const float z = depth_[p];
-            if (!std::isfinite(z)) {
-                continue;
-            }
-            Vec3f o;
-            Vec3f v;
-            camera_.generateRay(float(x) + 0.5f, float(y) + 0.5f, o, v);
-            if (!sceneDepth.empty() && sceneDepth[p] * v.dot(camera_.forward()) < z) {
-                continue;  // geometry in front of the fluid
-            }
-            const Vec3f P = viewPosition(x, y, z);
-            const auto neighbour = [&](int dx, int dy, Vec3f& q) {
-                const int nx = x + dx;
-                const int ny = y + dy;
-                if (nx < 0 || ny < 0 || nx >= width_ || ny >= height_) {
-                    return false;
-                }
-                const float zn = depth_[std::size_t(ny) * width_ + nx];
-                if (!std::isfinite(zn)) {
-                    return false;
-                }
-                q = viewPosition(nx, ny, zn);
-                return true;
-            };
-            // One-sided differences; the shorter one where both exist (van der Laan et al.).
-            const auto derivative = [&](int dx, int dy) -> Vec3f {
-                Vec3f a = Vec3f::Zero();
-                Vec3f b = Vec3f::Zero();
-                const bool fa = neighbour(dx, dy, a);
-                const bool fb = neighbour(-dx, -dy, b);
-                if (fa && fb) {
-                    const Vec3f da = a - P;
-                    const Vec3f db = P - b;
-                    return da.squaredNorm() < db.squaredNorm() ? da : db;
-                }
-                if (fa) {
-                    return a - P;
-                }
-                if (fb) {
-                    return P - b;
-                }
-                return Vec3f::Zero();
-            };
-            const Vec3f ddx = derivative(1, 0);
-            const Vec3f ddy = derivative(0, 1);
-            Vec3f n = ddx.cross(ddy);
-            if (n.squaredNorm() <= 0.0f) {
-                n = -v;
-            }
-            n.normalize();
-            if (n.dot(v) > 0.0f) {
-                n = -n;
-            }
-            const float cosI = std::clamp(-v.dot(n), 0.0f, 1.0f);
-            const float mm = 1.0f - cosI;
-            const float F = f0 + (1.0f - f0) * mm * mm * mm * mm * mm;
-            const Vec3f r = v + 2.0f * cosI * n;
-            const Vec3f reflected = env.skyRadiance(r);
-            // Refraction as an image-space offset along the normal, growing with thickness.
-            const float th = thickness_[p];
-            const float offsetPx = std::min(30.0f, 0.5f * th * camera_.pixelsPerMetre(z));
-            const Vec3f nScreen(n.dot(camera_.right()), -n.dot(camera_.up()), 0.0f);
-            const int sx = std::clamp(int(float(x) - nScreen.x() * offsetPx), 0, width_ - 1);
-            const int sy = std::clamp(int(float(y) - nScreen.y() * offsetPx), 0, height_ - 1);
-            const Vec3f transmitted = behind.at(sx, sy).cwiseProduct(
-                Vec3f(std::exp(-m.absorption.x() * th), std::exp(-m.absorption.y() * th),
-                      std::exp(-m.absorption.z() * th)));
-            const Vec3f hv = (l - v).normalized();
-            const float spec =
-                (shininess + 8.0f) /
-                (8.0f * std::numbers::pi_v<float>)*std::pow(std::max(0.0f, n.dot(hv)), shininess) *
-                std::max(0.0f, n.dot(l)) * F;
-            image.at(x, y) = F * reflected + (1.0f - F) * transmitted + spec * env.sunIrradiance();
-            image.alpha()[p] = 1.0f;
+    forEachPixel([&](int x, int y, std::size_t p) {
+        const float z = depth_[p];
+        if (!std::isfinite(z)) {
+            return;
         }
+        Vec3f o;
+        Vec3f v;
+        camera_.generateRay(float(x) + 0.5f, float(y) + 0.5f, o, v);
+        if (!sceneDepth.empty() && sceneDepth[p] * v.dot(camera_.forward()) < z) {
+            return;  // geometry in front of the fluid
+        }
+        const Vec3f P = viewPosition(x, y, z);
+        const auto neighbour = [&](int dx, int dy, Vec3f& q) {
+            const int nx = x + dx;
+            const int ny = y + dy;
+            if (nx < 0 || ny < 0 || nx >= width_ || ny >= height_) {
+                return false;
+            }
+            const float zn = depth_[std::size_t(ny) * width_ + nx];
+            if (!std::isfinite(zn)) {
+                return false;
+            }
+            q = viewPosition(nx, ny, zn);
+            return true;
+        };
+        // One-sided differences; the shorter one where both exist (van der Laan et al.).
+        const auto derivative = [&](int dx, int dy) -> Vec3f {
+            Vec3f a = Vec3f::Zero();
+            Vec3f b = Vec3f::Zero();
+            const bool fa = neighbour(dx, dy, a);
+            const bool fb = neighbour(-dx, -dy, b);
+            if (fa && fb) {
+                const Vec3f da = a - P;
+                const Vec3f db = P - b;
+                return da.squaredNorm() < db.squaredNorm() ? da : db;
+            }
+            if (fa) {
+                return a - P;
+            }
+            if (fb) {
+                return P - b;
+            }
+            return Vec3f::Zero();
+        };
+        const Vec3f ddx = derivative(1, 0);
+        const Vec3f ddy = derivative(0, 1);
+        Vec3f n = ddx.cross(ddy);
+        if (n.squaredNorm() <= 0.0f) {
+            n = -v;
+        }
+        n.normalize();
+        if (n.dot(v) > 0.0f) {
+            n = -n;
+        }
+        const float cosI = std::clamp(-v.dot(n), 0.0f, 1.0f);
+        const float mm = 1.0f - cosI;
+        const float F = f0 + (1.0f - f0) * mm * mm * mm * mm * mm;
+        const Vec3f r = v + 2.0f * cosI * n;
+        const Vec3f reflected = env.skyRadiance(r);
+        // Refraction as an image-space offset along the normal, growing with thickness.
+        const float th = thickness_[p];
+        const float offsetPx = std::min(30.0f, 0.5f * th * camera_.pixelsPerMetre(z));
+        const Vec3f nScreen(n.dot(camera_.right()), -n.dot(camera_.up()), 0.0f);
+        const int sx = std::clamp(int(float(x) - nScreen.x() * offsetPx), 0, width_ - 1);
+        const int sy = std::clamp(int(float(y) - nScreen.y() * offsetPx), 0, height_ - 1);
+        const Vec3f transmitted = behind.at(sx, sy).cwiseProduct(
+            Vec3f(std::exp(-m.absorption.x() * th), std::exp(-m.absorption.y() * th),
+                  std::exp(-m.absorption.z() * th)));
+        const Vec3f hv = (l - v).normalized();
+        const float spec =
+            (shininess + 8.0f) /
+            (8.0f * std::numbers::pi_v<float>)*std::pow(std::max(0.0f, n.dot(hv)), shininess) *
+            std::max(0.0f, n.dot(l)) * F;
+        image.at(x, y) = F * reflected + (1.0f - F) * transmitted + spec * env.sunIrradiance();
+        image.alpha()[p] = 1.0f;
     });
 }
 

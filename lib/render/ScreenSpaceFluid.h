@@ -64,6 +64,9 @@ public:
     const std::vector<float>& thickness() const { return thickness_; }
 
 private:
+    /// Calls f(x, y, p) for every pixel (x, y), p = y * width + x, rows in parallel.
+    template <class PixelFn>
+    void forEachPixel(PixelFn&& f) const;
     Vec3f viewPosition(int x, int y, float z) const;
     void smoothBilateral();
     void smoothCurvatureFlow();
