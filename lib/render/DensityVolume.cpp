@@ -3,11 +3,10 @@
 #include "core/Error.h"
 #include "core/Parallel.h"
 #include "core/Stopwatch.h"
-#include "geometry/OpenVdb.h"
 #include "render/Environment.h"
+#include "render/VoxelGridData.h"
 
 #include <openvdb/tools/Interpolation.h>
-#include <openvdb/tools/RayIntersector.h>
 
 #include <algorithm>
 #include <bit>
@@ -20,9 +19,6 @@
 namespace spindrift::render {
 
 namespace {
-
-using Intersector = openvdb::tools::VolumeRayIntersector<openvdb::FloatGrid>;
-using RayD = openvdb::math::Ray<double>;
 
 using Accessor = openvdb::FloatGrid::ConstUnsafeAccessor;
 using Leaf = openvdb::FloatTree::LeafNodeType;
@@ -80,10 +76,16 @@ float trilinear(Accessor& acc, const openvdb::Vec3d& x) {
 
 }  // namespace
 
-struct DensityVolume::Impl {
-    openvdb::FloatGrid::Ptr grid;
-    std::unique_ptr<Intersector> intersector;
-    double voxel = 1.0;
+/// The state of a DensityVolume beyond its grid: the optical settings and the per-frame caches.
+struct DensityVolume::Impl : VoxelGrid::Data {
+    explicit Impl(openvdb::FloatGrid::Ptr g) : Data(withBuffersLoaded(std::move(g))) {}
+
+    /// Delayed loading leaves voxel buffers on disk until first touched; the samplers read
+    /// leaf buffers from many threads, so `grid`'s are all loaded first.
+    static openvdb::FloatGrid::Ptr withBuffersLoaded(openvdb::FloatGrid::Ptr g) {
+        g->tree().readNonresidentBuffers();
+        return g;
+    }
 
     VolumeSettings settings;
     Vec3f sigmaT = Vec3f::Zero();     // (absorption + scattering) per unit density, 1/m
@@ -148,13 +150,14 @@ struct DensityVolume::Impl {
     }
 };
 
-DensityVolume::DensityVolume(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {
-    // Delayed loading leaves voxel buffers on disk until first touched; the samplers read
-    // leaf buffers from many threads, so load them all now.
-    impl_->grid->tree().readNonresidentBuffers();
-    impl_->voxel = impl_->grid->voxelSize()[0];
-    // One dilation: the trilinear footprint reaches a voxel beyond the active ones.
-    impl_->intersector = std::make_unique<Intersector>(*impl_->grid, 1);
+DensityVolume::DensityVolume(std::unique_ptr<Impl> impl) : VoxelGrid(std::move(impl)) {}
+
+DensityVolume::Impl& DensityVolume::impl() {
+    return static_cast<Impl&>(data());
+}
+
+const DensityVolume::Impl& DensityVolume::impl() const {
+    return static_cast<const Impl&>(data());
 }
 
 DensityVolume::~DensityVolume() = default;
@@ -163,9 +166,8 @@ std::unique_ptr<DensityVolume> DensityVolume::read(const std::filesystem::path& 
                                                    const std::string& gridName) {
     const auto found = vdb::findGridFile(file, gridName, "run sphSurface");
     auto grid = vdb::readFloatGrid(found, gridName, "run sphSurface");
-    auto impl = std::make_unique<Impl>();
-    impl->grid = grid;
-    return std::unique_ptr<DensityVolume>(new DensityVolume(std::move(impl)));
+    return std::unique_ptr<DensityVolume>(
+        new DensityVolume(std::make_unique<Impl>(std::move(grid))));
 }
 
 std::unique_ptr<DensityVolume> DensityVolume::fromDense(const Vec3f& origin,
@@ -178,52 +180,30 @@ std::unique_ptr<DensityVolume> DensityVolume::fromDense(const Vec3f& origin,
         throw Error("density volume: expected a positive voxel size and " + std::to_string(count) +
                     " values, found " + std::to_string(values.size()));
     }
-    auto grid = openvdb::FloatGrid::create(0.0f);
-    auto xform = openvdb::math::Transform::createLinearTransform(voxelSize);
-    xform->postTranslate(openvdb::Vec3d(origin.x(), origin.y(), origin.z()));
-    grid->setTransform(xform);
-    grid->setGridClass(openvdb::GRID_FOG_VOLUME);
-    auto acc = grid->getAccessor();
-    for (int k = 0; k < dims[2]; ++k) {
-        for (int j = 0; j < dims[1]; ++j) {
-            for (int i = 0; i < dims[0]; ++i) {
-                const float v =
-                    values[std::size_t(i) + std::size_t(dims[0]) * (j + std::size_t(dims[1]) * k)];
-                if (v > 0.0f) {
-                    acc.setValue(openvdb::Coord(i, j, k), v);
-                }
-            }
-        }
-    }
+    auto grid = denseFloatGrid(origin, voxelSize, dims, values, 0.0f, openvdb::GRID_FOG_VOLUME,
+                               [](auto& acc, const openvdb::Coord& ijk, float v) {
+                                   if (v > 0.0f) {
+                                       acc.setValue(ijk, v);
+                                   }
+                               });
     if (grid->activeVoxelCount() == 0) {
         throw Error("density volume: every value is zero");
     }
-    auto impl = std::make_unique<Impl>();
-    impl->grid = grid;
-    return std::unique_ptr<DensityVolume>(new DensityVolume(std::move(impl)));
+    return std::unique_ptr<DensityVolume>(
+        new DensityVolume(std::make_unique<Impl>(std::move(grid))));
 }
 
 void DensityVolume::write(const std::filesystem::path& file, const std::string& gridName) const {
-    vdb::writeGrid(file, impl_->grid, gridName);
+    writeGrid(file, gridName);
 }
 
-geometry::BoundingBox DensityVolume::bounds() const {
-    return vdb::activeWorldBounds(*impl_->grid);
-}
-
-float DensityVolume::voxelSize() const {
-    return float(impl_->voxel);
-}
-std::size_t DensityVolume::activeVoxelCount() const {
-    return impl_->grid->activeVoxelCount();
-}
 double DensityVolume::prepareSeconds() const {
-    return impl_->prepareSeconds;
+    return impl().prepareSeconds;
 }
 
 void DensityVolume::prepare(const VolumeSettings& settings, const Environment& environment) {
     const auto t0 = std::chrono::steady_clock::now();
-    Impl& m = *impl_;
+    Impl& m = impl();
     m.settings = settings;
     m.sigmaT = settings.absorption + settings.scattering;
     m.grey = m.sigmaT.x() > 0.0f && m.sigmaT.x() == m.sigmaT.y() && m.sigmaT.x() == m.sigmaT.z();
@@ -562,12 +542,12 @@ bool DensityVolume::Impl::cachedSun(openvdb::Vec3d x, float& value) const {
 }
 
 float DensityVolume::density(const Vec3f& p) const {
-    auto acc = impl_->grid->getConstUnsafeAccessor();
-    return trilinear(acc, impl_->grid->worldToIndex(openvdb::Vec3d(p.x(), p.y(), p.z())));
+    auto acc = data().grid->getConstUnsafeAccessor();
+    return trilinear(acc, data().grid->worldToIndex(openvdb::Vec3d(p.x(), p.y(), p.z())));
 }
 
 Vec3f DensityVolume::sunTransmittance(const Vec3f& p) const {
-    const Impl& m = *impl_;
+    const Impl& m = impl();
     float v = 0.0f;
     if (!m.cached || !m.cachedSun(m.grid->worldToIndex(openvdb::Vec3d(p.x(), p.y(), p.z())), v)) {
         return Vec3f::Ones();
@@ -746,7 +726,7 @@ void DensityVolume::integrate(const Vec3f& origin,
                               Vec3f& L,
                               Vec3f& T,
                               std::int64_t& samples) const {
-    const Impl& m = *impl_;
+    const Impl& m = impl();
     L.setZero();
     T.setOnes();
     const double tEnd = std::isfinite(tMax) ? double(tMax) : std::numeric_limits<double>::max();
@@ -763,9 +743,9 @@ void DensityVolume::integrate(const Vec3f& origin,
     }
     // Large grids: the tree's trilinear density, OpenVDB's leaf spans for empty space, the sun
     // from the coarser cache.
-    Intersector inter(*m.intersector);  // shallow copy with its own accessor
-    const RayD ray(openvdb::Vec3d(origin.x(), origin.y(), origin.z()),
-                   openvdb::Vec3d(dir.x(), dir.y(), dir.z()), 0.0, tEnd);
+    VdbIntersector inter(*m.intersector);  // shallow copy with its own accessor
+    const VdbRay ray(openvdb::Vec3d(origin.x(), origin.y(), origin.z()),
+                     openvdb::Vec3d(dir.x(), dir.y(), dir.z()), 0.0, tEnd);
     if (!inter.setWorldRay(ray)) {
         return;
     }

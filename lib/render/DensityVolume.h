@@ -1,7 +1,7 @@
 #pragma once
 
 #include "core/Types.h"
-#include "geometry/BoundingBox.h"
+#include "render/VoxelGrid.h"
 
 #include <array>
 #include <cstdint>
@@ -61,8 +61,8 @@ struct VolumeSettings {
 /// VolumeRayIntersector (leaf-node spans of active voxels, dilated by one voxel for the
 /// trilinear footprint) with steps of `stepSize`.
 ///
-/// The only translation unit that includes OpenVDB for volumes is DensityVolume.cpp.
-class DensityVolume {
+/// OpenVDB stays in the translation units: DensityVolume.cpp (and VoxelGrid.cpp).
+class DensityVolume : public VoxelGrid {
 public:
     /// Reads grid `gridName` (a FloatGrid) from a .vdb file, or from a folder's
     /// `<gridName>.vdb` or else the first of its `*.vdb` files that holds the grid. Throws
@@ -79,8 +79,6 @@ public:
                                                     std::span<const float> values);
 
     ~DensityVolume();
-    DensityVolume(const DensityVolume&) = delete;
-    DensityVolume& operator=(const DensityVolume&) = delete;
 
     /// Writes the grid as `gridName` to a .vdb file (atomically: temporary + rename).
     void write(const std::filesystem::path& file, const std::string& gridName = "density") const;
@@ -109,17 +107,14 @@ public:
     /// outside the volume). Thread safe after `prepare`.
     Vec3f sunTransmittance(const Vec3f& p) const;
 
-    /// World bounds of the active voxels (m), voxel size (m), active voxel count.
-    geometry::BoundingBox bounds() const;
-    float voxelSize() const;
-    std::size_t activeVoxelCount() const;
     /// Seconds the last `prepare` spent building the shadow cache.
     double prepareSeconds() const;
 
 private:
     struct Impl;
     explicit DensityVolume(std::unique_ptr<Impl> impl);
-    std::unique_ptr<Impl> impl_;
+    Impl& impl();
+    const Impl& impl() const;
 };
 
 }  // namespace spindrift::render

@@ -1,10 +1,9 @@
 #include "render/LevelSetSurface.h"
 
 #include "core/Error.h"
-#include "geometry/OpenVdb.h"
+#include "render/VoxelGridData.h"
 
 #include <openvdb/tools/Interpolation.h>
-#include <openvdb/tools/RayIntersector.h>
 
 #include <algorithm>
 #include <cmath>
@@ -13,9 +12,6 @@
 namespace spindrift::render {
 
 namespace {
-
-using Intersector = openvdb::tools::VolumeRayIntersector<openvdb::FloatGrid>;
-using RayD = openvdb::math::Ray<double>;
 
 /// Sphere-tracing tolerances in voxels: a hit is declared below `epsilon`, and no step is
 /// shorter than `minStep` (so grazing rays, where |phi| shrinks slowly, still advance).
@@ -26,26 +22,16 @@ constexpr int bisections = 12;
 
 }  // namespace
 
-struct LevelSetSurface::Impl {
-    openvdb::FloatGrid::Ptr grid;
-    std::unique_ptr<Intersector> intersector;
-    double voxel = 1.0;
-};
-
-LevelSetSurface::LevelSetSurface(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {
-    impl_->voxel = impl_->grid->voxelSize()[0];
-    // One dilation: trilinear samples reach a voxel beyond the band.
-    impl_->intersector = std::make_unique<Intersector>(*impl_->grid, 1);
-}
+LevelSetSurface::LevelSetSurface(std::unique_ptr<Data> data) : VoxelGrid(std::move(data)) {}
 
 LevelSetSurface::~LevelSetSurface() = default;
 
 std::unique_ptr<LevelSetSurface> LevelSetSurface::read(const std::filesystem::path& file,
                                                        const std::string& gridName) {
-    auto impl = std::make_unique<Impl>();
-    impl->grid = vdb::readFloatGrid(vdb::findGridFile(file, gridName, "run sphSurface"), gridName,
-                                    "run sphSurface");
-    return std::unique_ptr<LevelSetSurface>(new LevelSetSurface(std::move(impl)));
+    auto grid = vdb::readFloatGrid(vdb::findGridFile(file, gridName, "run sphSurface"), gridName,
+                                   "run sphSurface");
+    return std::unique_ptr<LevelSetSurface>(
+        new LevelSetSurface(std::make_unique<Data>(std::move(grid))));
 }
 
 std::unique_ptr<LevelSetSurface> LevelSetSurface::fromDense(const Vec3f& origin,
@@ -60,52 +46,29 @@ std::unique_ptr<LevelSetSurface> LevelSetSurface::fromDense(const Vec3f& origin,
         throw Error("level set: expected a positive voxel size and half width and " +
                     std::to_string(count) + " values, found " + std::to_string(values.size()));
     }
-    auto grid = openvdb::FloatGrid::create(halfWidth);
-    auto xform = openvdb::math::Transform::createLinearTransform(voxelSize);
-    xform->postTranslate(openvdb::Vec3d(origin.x(), origin.y(), origin.z()));
-    grid->setTransform(xform);
-    grid->setGridClass(openvdb::GRID_LEVEL_SET);
-    auto acc = grid->getAccessor();
-    for (int k = 0; k < dims[2]; ++k) {
-        for (int j = 0; j < dims[1]; ++j) {
-            for (int i = 0; i < dims[0]; ++i) {
-                const float v =
-                    values[std::size_t(i) + std::size_t(dims[0]) * (j + std::size_t(dims[1]) * k)];
-                const openvdb::Coord ijk(i, j, k);
-                if (std::abs(v) < halfWidth) {
-                    acc.setValue(ijk, v);
-                } else if (v < 0.0f) {
-                    acc.setValueOff(ijk, -halfWidth);
-                }
-            }
-        }
-    }
+    // The narrow band holds |phi| < halfWidth; outside it, the background's sign says the side.
+    auto grid = denseFloatGrid(origin, voxelSize, dims, values, halfWidth, openvdb::GRID_LEVEL_SET,
+                               [&](auto& acc, const openvdb::Coord& ijk, float v) {
+                                   if (std::abs(v) < halfWidth) {
+                                       acc.setValue(ijk, v);
+                                   } else if (v < 0.0f) {
+                                       acc.setValueOff(ijk, -halfWidth);
+                                   }
+                               });
     if (grid->activeVoxelCount() == 0) {
         throw Error("level set: no value lies within the half width of the surface");
     }
-    auto impl = std::make_unique<Impl>();
-    impl->grid = grid;
-    return std::unique_ptr<LevelSetSurface>(new LevelSetSurface(std::move(impl)));
+    return std::unique_ptr<LevelSetSurface>(
+        new LevelSetSurface(std::make_unique<Data>(std::move(grid))));
 }
 
 void LevelSetSurface::write(const std::filesystem::path& file, const std::string& gridName) const {
-    vdb::writeGrid(file, impl_->grid, gridName);
-}
-
-geometry::BoundingBox LevelSetSurface::bounds() const {
-    return vdb::activeWorldBounds(*impl_->grid);
-}
-
-float LevelSetSurface::voxelSize() const {
-    return float(impl_->voxel);
-}
-std::size_t LevelSetSurface::activeVoxelCount() const {
-    return impl_->grid->activeVoxelCount();
+    writeGrid(file, gridName);
 }
 
 float LevelSetSurface::distance(const Vec3f& p) const {
-    auto acc = impl_->grid->getConstUnsafeAccessor();
-    const auto x = impl_->grid->worldToIndex(openvdb::Vec3d(p.x(), p.y(), p.z()));
+    auto acc = data().grid->getConstUnsafeAccessor();
+    const auto x = data().grid->worldToIndex(openvdb::Vec3d(p.x(), p.y(), p.z()));
     return openvdb::tools::BoxSampler::sample(acc, x);
 }
 
@@ -115,14 +78,14 @@ bool LevelSetSurface::intersect(const Vec3f& origin,
                                 float tMax,
                                 float& tHit,
                                 Vec3f& normal) const {
-    const Impl& m = *impl_;
+    const Data& m = data();
     const double tEnd = std::isfinite(tMax) ? double(tMax) : std::numeric_limits<double>::max();
     if (!(tEnd > double(tMin))) {
         return false;
     }
-    Intersector inter(*m.intersector);
-    const RayD ray(openvdb::Vec3d(origin.x(), origin.y(), origin.z()),
-                   openvdb::Vec3d(dir.x(), dir.y(), dir.z()), double(tMin), tEnd);
+    VdbIntersector inter(*m.intersector);
+    const VdbRay ray(openvdb::Vec3d(origin.x(), origin.y(), origin.z()),
+                     openvdb::Vec3d(dir.x(), dir.y(), dir.z()), double(tMin), tEnd);
     if (!inter.setWorldRay(ray)) {
         return false;
     }

@@ -1,7 +1,7 @@
 #pragma once
 
 #include "core/Types.h"
-#include "geometry/BoundingBox.h"
+#include "render/VoxelGrid.h"
 
 #include <array>
 #include <cstdint>
@@ -23,8 +23,8 @@ namespace spindrift::render {
 /// then refines the root by bisection between the last two points. The normal is the normalised
 /// central-difference gradient of phi.
 ///
-/// The only translation unit that includes OpenVDB for level sets is LevelSetSurface.cpp.
-class LevelSetSurface {
+/// OpenVDB stays in the translation units: LevelSetSurface.cpp (and VoxelGrid.cpp).
+class LevelSetSurface : public VoxelGrid {
 public:
     /// Reads grid `gridName` from a .vdb file, or from a folder's `<gridName>.vdb` or else the
     /// first of its `*.vdb` files that holds the grid. Throws spindrift::Error naming the file and
@@ -42,8 +42,6 @@ public:
                                                       float halfWidth);
 
     ~LevelSetSurface();
-    LevelSetSurface(const LevelSetSurface&) = delete;
-    LevelSetSurface& operator=(const LevelSetSurface&) = delete;
 
     /// Writes the grid as `gridName` (class level set) to a .vdb file, atomically.
     void write(const std::filesystem::path& file, const std::string& gridName = "surface") const;
@@ -60,14 +58,8 @@ public:
     /// Signed distance at world point p (m), trilinear; the background value far away.
     float distance(const Vec3f& p) const;
 
-    geometry::BoundingBox bounds() const;
-    float voxelSize() const;
-    std::size_t activeVoxelCount() const;
-
 private:
-    struct Impl;
-    explicit LevelSetSurface(std::unique_ptr<Impl> impl);
-    std::unique_ptr<Impl> impl_;
+    explicit LevelSetSurface(std::unique_ptr<Data> data);
 };
 
 }  // namespace spindrift::render
