@@ -4,9 +4,8 @@
 #include "core/Parallel.h"
 #include "core/Stopwatch.h"
 #include "render/Environment.h"
+#include "render/ShadowCache.h"
 #include "render/VoxelGridData.h"
-
-#include <openvdb/tools/Interpolation.h>
 
 #include <algorithm>
 #include <bit>
@@ -19,9 +18,6 @@
 namespace spindrift::render {
 
 namespace {
-
-using Accessor = openvdb::FloatGrid::ConstUnsafeAccessor;
-using Leaf = openvdb::FloatTree::LeafNodeType;
 
 Vec3f expNeg(const Vec3f& sigma, float d) {
     return Vec3f(std::exp(-sigma.x() * d), std::exp(-sigma.y() * d), std::exp(-sigma.z() * d));
@@ -43,36 +39,14 @@ inline float expNegFast(float x) {
     return p * std::bit_cast<float>(std::uint32_t(int(fi) + 127) << 23);
 }
 
-/// Trilinear interpolation at index position x, the value of OpenVDB's BoxSampler, read
-/// straight from the leaf's voxel buffer when the 2x2x2 stencil lies inside one leaf (for
-/// (7/8)^3 of the positions), else through BoxSampler. Without a leaf there, the stencil
-/// lies in one tile (or the background) and has its constant value.
-float trilinear(Accessor& acc, const openvdb::Vec3d& x) {
-    const openvdb::Coord ijk(int(std::floor(x.x())), int(std::floor(x.y())),
-                             int(std::floor(x.z())));
-    const int lx = ijk.x() & int(Leaf::DIM - 1);
-    const int ly = ijk.y() & int(Leaf::DIM - 1);
-    const int lz = ijk.z() & int(Leaf::DIM - 1);
-    if (lx == int(Leaf::DIM - 1) || ly == int(Leaf::DIM - 1) || lz == int(Leaf::DIM - 1)) {
-        return openvdb::tools::BoxSampler::sample(acc, x);
-    }
-    const Leaf* leaf = acc.probeConstLeaf(ijk);
-    if (!leaf) {
-        return acc.getValue(ijk);
-    }
-    const float* v = leaf->buffer().data() + ((lx << 6) | (ly << 3) | lz);
-    const float fx = float(x.x() - ijk.x());
-    const float fy = float(x.y() - ijk.y());
-    const float fz = float(x.z() - ijk.z());
-    // Offsets: +1 in z, +8 in y, +64 in x (LeafNode::coordToOffset).
-    const float c00 = v[0] + fz * (v[1] - v[0]);
-    const float c01 = v[8] + fz * (v[9] - v[8]);
-    const float c10 = v[64] + fz * (v[65] - v[64]);
-    const float c11 = v[72] + fz * (v[73] - v[72]);
-    const float c0 = c00 + fy * (c01 - c00);
-    const float c1 = c10 + fy * (c11 - c10);
-    return c0 + fx * (c1 - c0);
-}
+using Node = ShadowCache::Node;
+
+/// What a march along a ray gathers (integrate's L, T and samples).
+struct March {
+    Vec3f L = Vec3f::Zero();
+    Vec3f T = Vec3f::Ones();
+    std::int64_t samples = 0;
+};
 
 }  // namespace
 
@@ -94,22 +68,7 @@ struct DensityVolume::Impl : VoxelGrid::Data {
     bool grey = false;                // sigmaT the same in every channel (and > 0)
     double prepareSeconds = 0.0;
 
-    // Per-frame cache on nodes lo + cell * (i, j, k) in index space: the density and, with
-    // shadows, the optical depth toward the sun tau (m), or for grey media the sun's
-    // transmittance exp(-sigma_t tau) itself, interleaved so that one trilinear stencil reads
-    // both.
-    struct Node {
-        float rho;
-        float sun;
-    };
-    std::array<int, 3> n = {0, 0, 0};
-    openvdb::Vec3d lo{0.0};
-    double cell = 1.0;
-    std::unique_ptr<Node[]> nodes;
-    std::size_t capacity = 0;                   // nodes allocated (kept from frame to frame)
-    bool cached = false;                        // nodes hold the sun's path (shadows on)
-    bool sunIsT = false;                        // Node::sun is the transmittance, not tau
-    openvdb::Vec3d sunIndexDir{0.0, 0.0, 1.0};  // unit, index space
+    ShadowCache cache;  // the density and the sun's path, per frame
     // With one node per voxel (and background 0) the nodes are the grid itself, dense, and the
     // march reads them instead of the tree, skipping bricks of brick^3 cells whose nodes are
     // all empty (their trilinear density is zero everywhere).
@@ -128,26 +87,33 @@ struct DensityVolume::Impl : VoxelGrid::Data {
     Eigen::Matrix3d toNodeA = Eigen::Matrix3d::Identity();
     Eigen::Vector3d toNodeB = Eigen::Vector3d::Zero();
 
-    void buildCache(bool shadows, const Vec3f& sunDirection);
-    void fillDense(const openvdb::CoordBBox& b);
-    void sweepSun(const Vec3f& sunDirection);
-    /// The cached sun value (Node::sun, trilinear) at index-space `x`; false where the path
-    /// toward the sun never meets the cache (nothing in the way).
-    bool cachedSun(openvdb::Vec3d x, float& value) const;
-    /// The march through the dense nodes; see integrate.
-    template <bool Grey>
-    void marchDense(const Vec3f& origin,
-                    const Vec3f& dir,
-                    double tEnd,
-                    float u,
-                    Vec3f& L,
-                    Vec3f& T,
-                    std::int64_t& samples) const;
-
-    std::size_t node(int i, int j, int k) const {
-        return std::size_t(i) +
-               std::size_t(n[0]) * (std::size_t(j) + std::size_t(n[1]) * std::size_t(k));
+    std::size_t brickIndex(int I, int J, int K) const {
+        return std::size_t(I) + std::size_t(nb[0]) * (std::size_t(J) + std::size_t(nb[1]) * K);
     }
+    /// Calls f(x, y, z) for brick (I, J, K) and its neighbours (26 inside), x fastest.
+    template <class F>
+    void forNeighbourBricks(int I, int J, int K, F&& f) const {
+        for (int z = std::max(K - 1, 0); z <= std::min(K + 1, nb[2] - 1); ++z) {
+            for (int y = std::max(J - 1, 0); y <= std::min(J + 1, nb[1] - 1); ++y) {
+                for (int x = std::max(I - 1, 0); x <= std::min(I + 1, nb[0] - 1); ++x) {
+                    f(x, y, z);
+                }
+            }
+        }
+    }
+
+    void buildCaches(bool shadows, const Vec3f& sunDirection);
+    void buildBricks();
+    void measureEmptyBricks();
+    void mapWorldToNodes();
+    /// The sun's transmittance `T` at index-space `x` from the cache; false where it says
+    /// nothing (no shadows, or nothing in the way toward the sun).
+    bool cachedSunTransmittance(const openvdb::Vec3d& x, Vec3f& T) const;
+    /// The march through the dense nodes, and through the tree with steps of stepSize (its
+    /// leaf spans for empty space): integrate's two ways.
+    template <bool Grey>
+    March marchDense(const Vec3f& origin, const Vec3f& dir, double tEnd, float u) const;
+    March marchTree(const Vec3f& origin, const Vec3f& dir, double tEnd, float u) const;
 };
 
 DensityVolume::DensityVolume(std::unique_ptr<Impl> impl) : VoxelGrid(std::move(impl)) {}
@@ -210,13 +176,12 @@ void DensityVolume::prepare(const VolumeSettings& settings, const Environment& e
     m.sunSource = settings.scattering.cwiseProduct(environment.sunIrradiance()) /
                   (4.0f * std::numbers::pi_v<float>);
     m.skySource = settings.scattering.cwiseProduct(environment.skyMean());
-    m.buildCache(settings.shadows && m.sunSource.maxCoeff() > 0.0f, environment.sunDirection());
+    m.buildCaches(settings.shadows && m.sunSource.maxCoeff() > 0.0f, environment.sunDirection());
     m.prepareSeconds = secondsSince(t0);
 }
 
-void DensityVolume::Impl::buildCache(bool shadows, const Vec3f& sunDirection) {
-    cached = false;
-    sunIsT = false;
+void DensityVolume::Impl::buildCaches(bool shadows, const Vec3f& sunDirection) {
+    cache.clear();
     dense = false;
     openvdb::CoordBBox b = grid->evalActiveVoxelBoundingBox();
     b.expand(1);  // the trilinear ramp beyond the outermost active voxels
@@ -230,314 +195,116 @@ void DensityVolume::Impl::buildCache(bool shadows, const Vec3f& sunDirection) {
     if (!shadows && !denseGrid) {
         return;  // the tree alone: nothing to cache
     }
-    cell = c;
-    lo = b.min().asVec3d();
-    for (int a = 0; a < 3; ++a) {
-        n[a] = int(std::ceil(extent[a] / cell)) + 1;
-    }
-    const std::size_t total = std::size_t(n[0]) * n[1] * n[2];
-    if (total > capacity) {
-        // Not value-initialised: every node is written below, by the thread that will use its
-        // pages (zeroing the buffer first cost a tenth of the volume's time in page faults).
-        nodes.reset(new Node[total]);
-        capacity = total;
-    }
-    if (c == 1) {
-        fillDense(b);
-    } else {
-        parallelFor(0, std::int64_t(n[1]) * n[2], [&](std::int64_t jk) {
-            auto acc = grid->getConstUnsafeAccessor();
-            const int j = int(jk % n[1]);
-            const int k = int(jk / n[1]);
-            for (int i = 0; i < n[0]; ++i) {
-                nodes[node(i, j, k)] = {trilinear(acc, lo + cell * openvdb::Vec3d(i, j, k)), 0.0f};
-            }
-        });
-    }
+    cache.fill(*grid, b, c);
     if (denseGrid) {
-        // A brick is occupied when any node of its cells' stencils, [brick I, brick (I + 1)],
-        // holds density; its step factor is bounded by the densest node of it and its 26
-        // neighbours (a long step may reach into the next brick).
-        for (int a = 0; a < 3; ++a) {
-            nb[a] = (n[a] - 2) / brick + 1;
-        }
-        const std::size_t bricks = std::size_t(nb[0]) * nb[1] * nb[2];
-        std::vector<float> brickMax(bricks, 0.0f);
-        const auto brickIndex = [&](int I, int J, int K) {
-            return std::size_t(I) + std::size_t(nb[0]) * (std::size_t(J) + std::size_t(nb[1]) * K);
-        };
-        parallelFor(0, std::int64_t(nb[1]) * nb[2], [&](std::int64_t jk) {
-            const int J = int(jk % nb[1]);
-            const int K = int(jk / nb[1]);
-            for (int I = 0; I < nb[0]; ++I) {
-                float top = 0.0f;
-                for (int k = K * brick; k <= std::min(K * brick + brick, n[2] - 1); ++k) {
-                    for (int j = J * brick; j <= std::min(J * brick + brick, n[1] - 1); ++j) {
-                        const Node* row = nodes.get() + node(0, j, k);
-                        for (int i = I * brick; i <= std::min(I * brick + brick, n[0] - 1); ++i) {
-                            top = std::max(top, row[i].rho);
-                        }
-                    }
-                }
-                brickMax[brickIndex(I, J, K)] = top;
-            }
-        });
-        const float stepDepth =
-            sigmaT.maxCoeff() * float(settings.stepSize > 0.0f ? settings.stepSize : voxel);
-        const int maxFactor = std::clamp(settings.maxStepFactor, 1, 64);
-        brickStep.assign(bricks, 0);
-        parallelFor(0, std::int64_t(nb[1]) * nb[2], [&](std::int64_t jk) {
-            const int J = int(jk % nb[1]);
-            const int K = int(jk / nb[1]);
-            for (int I = 0; I < nb[0]; ++I) {
-                if (!(brickMax[brickIndex(I, J, K)] > 0.0f)) {
-                    continue;
-                }
-                float top = 0.0f;
-                for (int z = std::max(K - 1, 0); z <= std::min(K + 1, nb[2] - 1); ++z) {
-                    for (int y = std::max(J - 1, 0); y <= std::min(J + 1, nb[1] - 1); ++y) {
-                        for (int x = std::max(I - 1, 0); x <= std::min(I + 1, nb[0] - 1); ++x) {
-                            top = std::max(top, brickMax[brickIndex(x, y, z)]);
-                        }
-                    }
-                }
-                int f = 1;
-                while (2 * f <= maxFactor && 2 * f * stepDepth * top <= settings.thinStepDepth) {
-                    f *= 2;
-                }
-                brickStep[brickIndex(I, J, K)] = std::uint8_t(f);
-            }
-        });
-        brickEmpty.assign(bricks, 255);
-        for (std::size_t q = 0; q < bricks; ++q) {
-            if (brickStep[q]) {
-                brickEmpty[q] = 0;
-            }
-        }
-        // Min-filter passes over the 26 neighbours until nothing changes (a few dozen passes
-        // over a few ten thousand bricks).
-        for (bool changed = true; changed;) {
-            changed = false;
-            for (int K = 0; K < nb[2]; ++K) {
-                for (int J = 0; J < nb[1]; ++J) {
-                    for (int I = 0; I < nb[0]; ++I) {
-                        std::uint8_t& e = brickEmpty[brickIndex(I, J, K)];
-                        for (int z = std::max(K - 1, 0); z <= std::min(K + 1, nb[2] - 1); ++z) {
-                            for (int y = std::max(J - 1, 0); y <= std::min(J + 1, nb[1] - 1); ++y) {
-                                for (int x = std::max(I - 1, 0); x <= std::min(I + 1, nb[0] - 1);
-                                     ++x) {
-                                    const int near = brickEmpty[brickIndex(x, y, z)] + 1;
-                                    if (near < e) {
-                                        e = std::uint8_t(near);
-                                        changed = true;
-                                    }
-                                }
-                            }
-                        }
-                    }
-                }
-            }
-        }
-        const openvdb::math::MapBase& map = *grid->transform().baseMap();
-        const openvdb::Vec3d b0 = map.applyInverseMap(openvdb::Vec3d(0.0)) - lo;
-        toNodeB = Eigen::Vector3d(b0.x(), b0.y(), b0.z());
-        for (int a = 0; a < 3; ++a) {
-            openvdb::Vec3d e(0.0);
-            e[a] = 1.0;
-            const openvdb::Vec3d col = map.applyInverseMap(e) - lo - b0;
-            toNodeA.col(a) = Eigen::Vector3d(col.x(), col.y(), col.z());
-        }
+        buildBricks();
+        measureEmptyBricks();
+        mapWorldToNodes();
         dense = true;
     }
     if (shadows) {
-        sweepSun(sunDirection);
-        cached = true;
-        if (grey) {
-            // Grey media: one transmittance for every channel, so store it instead of tau and
-            // the march interpolates it instead of taking an exponential per sample.
-            const float sigma = sigmaT.x();
-            parallelFor(0, std::int64_t(total), [&](std::int64_t id) {
-                nodes[std::size_t(id)].sun = std::exp(-sigma * nodes[std::size_t(id)].sun);
-            });
-            sunIsT = true;
-        }
+        cache.sweepSun(*grid, sunDirection, grey ? sigmaT.x() : 0.0f);
     }
 }
 
-void DensityVolume::Impl::fillDense(const openvdb::CoordBBox& b) {
-    // Leaf-aligned blocks over the box: a block holds a leaf (copied voxel by voxel, inactive
-    // ones too, as the tree's sampler reads them) or lies inside one tile (its value when active,
-    // else 0: empty).
-    constexpr int D = int(Leaf::DIM);
-    const openvdb::Coord first(b.min().x() & ~(D - 1), b.min().y() & ~(D - 1),
-                               b.min().z() & ~(D - 1));
-    int blocks[3];
+void DensityVolume::Impl::buildBricks() {
+    const std::array<int, 3>& n = cache.size();
+    // A brick is occupied when any node of its cells' stencils, [brick I, brick (I + 1)],
+    // holds density; its step factor is bounded by the densest node of it and its 26
+    // neighbours (a long step may reach into the next brick).
     for (int a = 0; a < 3; ++a) {
-        blocks[a] = (b.max()[a] - first[a]) / D + 1;
+        nb[a] = (n[a] - 2) / brick + 1;
     }
-    const openvdb::Coord bmin = b.min();
-    parallelFor(0, std::int64_t(blocks[1]) * blocks[2], [&](std::int64_t jk) {
-        auto acc = grid->getConstUnsafeAccessor();
-        const int by = int(jk % blocks[1]);
-        const int bz = int(jk / blocks[1]);
-        for (int bx = 0; bx < blocks[0]; ++bx) {
-            const openvdb::Coord o = first + openvdb::Coord(bx * D, by * D, bz * D);
-            // The block's voxels inside the box, in node coordinates (voxel - bmin).
-            int q0[3];
-            int q1[3];
-            for (int a = 0; a < 3; ++a) {
-                q0[a] = std::max(o[a], bmin[a]) - bmin[a];
-                q1[a] = std::min(o[a] + D, bmin[a] + n[a]) - bmin[a];
-            }
-            const Leaf* leaf = acc.probeConstLeaf(o);
-            const float tile = leaf || !acc.isValueOn(o) ? 0.0f : acc.getValue(o);
-            for (int k = q0[2]; k < q1[2]; ++k) {
-                for (int j = q0[1]; j < q1[1]; ++j) {
-                    Node* row = nodes.get() + node(0, j, k);
-                    if (!leaf) {
-                        for (int i = q0[0]; i < q1[0]; ++i) {
-                            row[i] = {tile, 0.0f};
-                        }
-                        continue;
-                    }
-                    const int ly = j + bmin[1] - o[1];
-                    const int lz = k + bmin[2] - o[2];
-                    const float* v = leaf->buffer().data() + ((ly << 3) | lz);
-                    for (int i = q0[0]; i < q1[0]; ++i) {
-                        row[i] = {v[(i + bmin[0] - o[0]) << 6], 0.0f};
+    const std::size_t bricks = std::size_t(nb[0]) * nb[1] * nb[2];
+    std::vector<float> brickMax(bricks, 0.0f);
+    parallelFor(0, std::int64_t(nb[1]) * nb[2], [&](std::int64_t jk) {
+        const int J = int(jk % nb[1]);
+        const int K = int(jk / nb[1]);
+        for (int I = 0; I < nb[0]; ++I) {
+            float top = 0.0f;
+            for (int k = K * brick; k <= std::min(K * brick + brick, n[2] - 1); ++k) {
+                for (int j = J * brick; j <= std::min(J * brick + brick, n[1] - 1); ++j) {
+                    const Node* row = cache.nodes() + cache.node(0, j, k);
+                    for (int i = I * brick; i <= std::min(I * brick + brick, n[0] - 1); ++i) {
+                        top = std::max(top, row[i].rho);
                     }
                 }
             }
+            brickMax[brickIndex(I, J, K)] = top;
+        }
+    });
+    const float stepDepth =
+        sigmaT.maxCoeff() * float(settings.stepSize > 0.0f ? settings.stepSize : voxel);
+    const int maxFactor = std::clamp(settings.maxStepFactor, 1, 64);
+    brickStep.assign(bricks, 0);
+    parallelFor(0, std::int64_t(nb[1]) * nb[2], [&](std::int64_t jk) {
+        const int J = int(jk % nb[1]);
+        const int K = int(jk / nb[1]);
+        for (int I = 0; I < nb[0]; ++I) {
+            if (!(brickMax[brickIndex(I, J, K)] > 0.0f)) {
+                continue;
+            }
+            float top = 0.0f;
+            forNeighbourBricks(I, J, K, [&](int x, int y, int z) {
+                top = std::max(top, brickMax[brickIndex(x, y, z)]);
+            });
+            int f = 1;
+            while (2 * f <= maxFactor && 2 * f * stepDepth * top <= settings.thinStepDepth) {
+                f *= 2;
+            }
+            brickStep[brickIndex(I, J, K)] = std::uint8_t(f);
         }
     });
 }
 
-void DensityVolume::Impl::sweepSun(const Vec3f& sunDirection) {
-    const auto s = grid->transform().baseMap()->applyInverseJacobian(
-        openvdb::Vec3d(sunDirection.x(), sunDirection.y(), sunDirection.z()));
-    sunIndexDir = s.unit();
-    int a = 0;
-    for (int q = 1; q < 3; ++q) {
-        if (std::abs(sunIndexDir[q]) > std::abs(sunIndexDir[a])) {
-            a = q;
+void DensityVolume::Impl::measureEmptyBricks() {
+    const std::size_t bricks = std::size_t(nb[0]) * nb[1] * nb[2];
+    brickEmpty.assign(bricks, 255);
+    for (std::size_t q = 0; q < bricks; ++q) {
+        if (brickStep[q]) {
+            brickEmpty[q] = 0;
         }
     }
-    const std::size_t stride[3] = {1, std::size_t(n[0]), std::size_t(n[0]) * std::size_t(n[1])};
-    // The inner loop runs along the slice's axis of smaller stride (x unless x is axis a).
-    int b1 = (a + 1) % 3;
-    int b2 = (a + 2) % 3;
-    if (stride[b1] > stride[b2]) {
-        std::swap(b1, b2);
-    }
-    const double sa = std::abs(sunIndexDir[a]);
-    const int up = sunIndexDir[a] > 0.0 ? 1 : -1;
-    // One slice upstream: a step of `cell` along axis a is this far (m) along the sun ray and
-    // shifts the other axes by these many cells: the same bilinear weights for every node.
-    const float dist = float(cell * voxel / sa);
-    const double shift1 = sunIndexDir[b1] / sa;
-    const double shift2 = sunIndexDir[b2] / sa;
-    const int f1 = int(std::floor(shift1));
-    const int f2 = int(std::floor(shift2));
-    const float w1 = float(shift1 - f1);
-    const float w2 = float(shift2 - f2);
-    const auto at = [&](int ia, int i1, int i2) {
-        return std::size_t(ia) * stride[a] + std::size_t(i1) * stride[b1] +
-               std::size_t(i2) * stride[b2];
-    };
-    const int firstSlice = up > 0 ? n[a] - 1 : 0;
-    const int last = up > 0 ? -1 : n[a];
-    // The first slice (upstream end) sees only itself: half a step of its own density.
-    for (int i2 = 0; i2 < n[b2]; ++i2) {
-        for (int i1 = 0; i1 < n[b1]; ++i1) {
-            Node& v = nodes[at(firstSlice, i1, i2)];
-            v.sun = 0.5f * dist * v.rho;
-        }
-    }
-    // A parallel loop per slice pays a barrier per slice, which on a loaded machine waits for
-    // a descheduled thread: small slices go serially.
-    const bool parallel = std::size_t(n[b1]) * std::size_t(n[b2]) >= 16384;
-    for (int q = firstSlice - up; q != last; q -= up) {
-        const int upstream = q + up;
-        const auto row = [&](std::int64_t i2) {
-            for (int i1 = 0; i1 < n[b1]; ++i1) {
-                float tauUp = 0.0f;
-                float rhoUp = 0.0f;
-                for (int d2 = 0; d2 < 2; ++d2) {
-                    const int j2 = int(i2) + f2 + d2;
-                    if (j2 < 0 || j2 >= n[b2]) {
-                        continue;  // outside the cache: no density, nothing toward the sun
-                    }
-                    for (int d1 = 0; d1 < 2; ++d1) {
-                        const int j1 = i1 + f1 + d1;
-                        if (j1 < 0 || j1 >= n[b1]) {
-                            continue;
+    // Min-filter passes over the 26 neighbours until nothing changes (a few dozen passes
+    // over a few ten thousand bricks).
+    for (bool changed = true; changed;) {
+        changed = false;
+        for (int K = 0; K < nb[2]; ++K) {
+            for (int J = 0; J < nb[1]; ++J) {
+                for (int I = 0; I < nb[0]; ++I) {
+                    std::uint8_t& e = brickEmpty[brickIndex(I, J, K)];
+                    forNeighbourBricks(I, J, K, [&](int x, int y, int z) {
+                        const int near = brickEmpty[brickIndex(x, y, z)] + 1;
+                        if (near < e) {
+                            e = std::uint8_t(near);
+                            changed = true;
                         }
-                        const float w = (d1 ? w1 : 1.0f - w1) * (d2 ? w2 : 1.0f - w2);
-                        const Node& v = nodes[at(upstream, j1, j2)];
-                        tauUp += w * v.sun;
-                        rhoUp += w * v.rho;
-                    }
+                    });
                 }
-                Node& v = nodes[at(q, i1, int(i2))];
-                v.sun = tauUp + 0.5f * dist * (v.rho + rhoUp);
-            }
-        };
-        if (parallel) {
-            parallelFor(0, n[b2], row);
-        } else {
-            for (int i2 = 0; i2 < n[b2]; ++i2) {
-                row(i2);
             }
         }
     }
 }
 
-bool DensityVolume::Impl::cachedSun(openvdb::Vec3d x, float& value) const {
-    openvdb::Vec3d g = (x - lo) / cell;
-    // Outside the cache there is no density: move toward the sun to where the cache begins.
-    const openvdb::Vec3d s = sunIndexDir;
-    double tEnter = 0.0;
+void DensityVolume::Impl::mapWorldToNodes() {
+    const openvdb::Vec3d& lo = cache.lo();
+    const openvdb::math::MapBase& map = *grid->transform().baseMap();
+    const openvdb::Vec3d b0 = map.applyInverseMap(openvdb::Vec3d(0.0)) - lo;
+    toNodeB = Eigen::Vector3d(b0.x(), b0.y(), b0.z());
     for (int a = 0; a < 3; ++a) {
-        const double hi = double(n[a] - 1);
-        if (g[a] < 0.0 || g[a] > hi) {
-            if (s[a] == 0.0) {
-                return false;
-            }
-            const double target = g[a] < 0.0 ? 0.0 : hi;
-            const double t = (target - g[a]) / s[a];
-            if (t < 0.0) {
-                return false;  // the sun is on the far side: the path never meets the volume
-            }
-            tEnter = std::max(tEnter, t);
-        }
+        openvdb::Vec3d e(0.0);
+        e[a] = 1.0;
+        const openvdb::Vec3d col = map.applyInverseMap(e) - lo - b0;
+        toNodeA.col(a) = Eigen::Vector3d(col.x(), col.y(), col.z());
     }
-    if (tEnter > 0.0) {
-        g += s * tEnter;
-        for (int a = 0; a < 3; ++a) {
-            if (g[a] < -1e-6 || g[a] > double(n[a] - 1) + 1e-6) {
-                return false;  // the path passes beside the cache
-            }
-        }
+}
+
+bool DensityVolume::Impl::cachedSunTransmittance(const openvdb::Vec3d& x, Vec3f& T) const {
+    float v = 0.0f;
+    if (!cache.holdsSun() || !cache.sunAt(x, v)) {
+        return false;
     }
-    // Every axis has at least 3 nodes (the box is padded by a voxel on each side), so the
-    // 2 x 2 x 2 stencil starting at i0 <= n - 2 stays inside.
-    int i0[3];
-    float w[3];
-    for (int a = 0; a < 3; ++a) {
-        const double c = std::clamp(g[a], 0.0, double(n[a] - 1));
-        i0[a] = std::min(int(c), n[a] - 2);
-        w[a] = float(c - i0[a]);
-    }
-    const std::size_t sy = std::size_t(n[0]);
-    const std::size_t sz = std::size_t(n[0]) * std::size_t(n[1]);
-    const Node* v = nodes.get() + node(i0[0], i0[1], i0[2]);
-    const float c00 = v[0].sun + w[0] * (v[1].sun - v[0].sun);
-    const float c10 = v[sy].sun + w[0] * (v[sy + 1].sun - v[sy].sun);
-    const float c01 = v[sz].sun + w[0] * (v[sz + 1].sun - v[sz].sun);
-    const float c11 = v[sz + sy].sun + w[0] * (v[sz + sy + 1].sun - v[sz + sy].sun);
-    const float c0 = c00 + w[1] * (c10 - c00);
-    const float c1 = c01 + w[1] * (c11 - c01);
-    value = c0 + w[2] * (c1 - c0);
+    T = cache.sunIsTransmittance() ? Vec3f::Constant(v) : expNeg(sigmaT, v);
     return true;
 }
 
@@ -548,28 +315,25 @@ float DensityVolume::density(const Vec3f& p) const {
 
 Vec3f DensityVolume::sunTransmittance(const Vec3f& p) const {
     const Impl& m = impl();
-    float v = 0.0f;
-    if (!m.cached || !m.cachedSun(m.grid->worldToIndex(openvdb::Vec3d(p.x(), p.y(), p.z())), v)) {
-        return Vec3f::Ones();
-    }
-    return m.sunIsT ? Vec3f::Constant(v) : expNeg(m.sigmaT, v);
+    Vec3f T = Vec3f::Ones();
+    m.cachedSunTransmittance(m.grid->worldToIndex(openvdb::Vec3d(p.x(), p.y(), p.z())), T);
+    return T;
 }
 
 template <bool Grey>
-void DensityVolume::Impl::marchDense(const Vec3f& origin,
-                                     const Vec3f& dir,
-                                     double tEnd,
-                                     float u,
-                                     Vec3f& L,
-                                     Vec3f& T,
-                                     std::int64_t& samples) const {
+March DensityVolume::Impl::marchDense(const Vec3f& origin,
+                                      const Vec3f& dir,
+                                      double tEnd,
+                                      float u) const {
+    March out;
     // The ray in node coordinates (index - lo, one node per voxel), parametrised as OpenVDB's
     // index-space rays are: unit direction, t = world distance / voxel size.
+    const std::array<int, 3>& n = cache.size();
     const Eigen::Vector3d o = toNodeA * origin.cast<double>() + toNodeB;
     Eigen::Vector3d d = toNodeA * dir.cast<double>();
     const double len = d.norm();
     if (!(len > 0.0)) {
-        return;
+        return out;
     }
     d /= len;
     double ta = 0.0;
@@ -578,7 +342,7 @@ void DensityVolume::Impl::marchDense(const Vec3f& origin,
         const double hi = double(n[a] - 1);
         if (d[a] == 0.0) {
             if (o[a] < 0.0 || o[a] > hi) {
-                return;
+                return out;
             }
             continue;
         }
@@ -591,7 +355,7 @@ void DensityVolume::Impl::marchDense(const Vec3f& origin,
         tb = std::min(tb, t1);
     }
     if (!(ta <= tb)) {
-        return;
+        return out;
     }
     const double invD[3] = {1.0 / d[0], 1.0 / d[1], 1.0 / d[2]};  // inf where d is 0: unused
     const VolumeSettings& s = settings;
@@ -601,7 +365,8 @@ void DensityVolume::Impl::marchDense(const Vec3f& origin,
     const bool adaptive = s.maxStepFactor > 1;
     const std::size_t sy = std::size_t(n[0]);
     const std::size_t sz = std::size_t(n[0]) * std::size_t(n[1]);
-    const Node* base = nodes.get();
+    const Node* base = cache.nodes();
+    const bool cached = cache.holdsSun();
     const auto cellOf = [&](const double* g, int* i0) {
         for (int a = 0; a < 3; ++a) {
             i0[a] = std::clamp(int(g[a]), 0, n[a] - 2);
@@ -665,7 +430,7 @@ void DensityVolume::Impl::marchDense(const Vec3f& origin,
         for (int a = 0; a < 3; ++a) {
             w[a] = std::clamp(float(g[a] - i0[a]), 0.0f, 1.0f);
         }
-        const Node* v = base + node(i0[0], i0[1], i0[2]);
+        const Node* v = base + cache.node(i0[0], i0[1], i0[2]);
         const auto lerp3 = [&](auto field) {
             const float c00 = field(v[0]) + w[0] * (field(v[1]) - field(v[0]));
             const float c10 = field(v[sy]) + w[0] * (field(v[sy + 1]) - field(v[sy]));
@@ -714,9 +479,66 @@ void DensityVolume::Impl::marchDense(const Vec3f& origin,
             }
         }
     }
-    L = Vec3f(Lr, Lg, Lb);
-    T = Grey ? Vec3f::Constant(Tr) : Vec3f(Tr, Tg, Tb);
-    samples += count;
+    out.L = Vec3f(Lr, Lg, Lb);
+    out.T = Grey ? Vec3f::Constant(Tr) : Vec3f(Tr, Tg, Tb);
+    out.samples = count;
+    return out;
+}
+
+March DensityVolume::Impl::marchTree(const Vec3f& origin,
+                                     const Vec3f& dir,
+                                     double tEnd,
+                                     float u) const {
+    March out;
+    Vec3f& L = out.L;
+    Vec3f& T = out.T;
+    // Large grids: the tree's trilinear density, OpenVDB's leaf spans for empty space, the sun
+    // from the coarser cache.
+    VdbIntersector inter(*intersector);  // shallow copy with its own accessor
+    const VdbRay ray(openvdb::Vec3d(origin.x(), origin.y(), origin.z()),
+                     openvdb::Vec3d(dir.x(), dir.y(), dir.z()), 0.0, tEnd);
+    if (!inter.setWorldRay(ray)) {
+        return out;
+    }
+    auto acc = grid->getConstUnsafeAccessor();
+    const VolumeSettings& s = settings;
+    // Index-space ray times are world times / voxel size (uniform voxels).
+    const double step = s.stepSize > 0.0f ? double(s.stepSize) / voxel : 1.0;
+    const float dtw = float(step * voxel);
+    const double phase = s.jitter ? double(u) : 0.5;
+    std::int64_t count = 0;
+    double t0 = 0.0;
+    double t1 = 0.0;
+    while (inter.march(t0, t1)) {
+        for (double t = (std::ceil(t0 / step - phase) + phase) * step; t <= t1; t += step) {
+            ++count;
+            const openvdb::Vec3d x = inter.getIndexPos(t);
+            const float rho = trilinear(acc, x);
+            if (rho <= 0.0f) {
+                continue;
+            }
+            const Vec3f sigma = sigmaT * rho;
+            const Vec3f stepT = expNeg(sigma, dtw);
+            Vec3f sun = sunSource;
+            Vec3f sunT;
+            if (cachedSunTransmittance(x, sunT)) {
+                sun = sun.cwiseProduct(sunT);
+            }
+            const Vec3f source = rho * (s.emission + sun + skySource);
+            for (int c = 0; c < 3; ++c) {
+                // Exact for a constant source over the step; the limit dtw where sigma = 0.
+                const float w = sigma[c] > 0.0f ? (1.0f - stepT[c]) / sigma[c] : dtw;
+                L[c] += T[c] * source[c] * w;
+            }
+            T = T.cwiseProduct(stepT);
+            if (T.maxCoeff() < s.cutoff) {
+                out.samples = count;
+                return out;
+            }
+        }
+    }
+    out.samples = count;
+    return out;
 }
 
 void DensityVolume::integrate(const Vec3f& origin,
@@ -733,60 +555,12 @@ void DensityVolume::integrate(const Vec3f& origin,
     if (tEnd <= 0.0) {
         return;
     }
-    if (m.dense) {
-        if (m.grey) {
-            m.marchDense<true>(origin, dir, tEnd, u, L, T, samples);
-        } else {
-            m.marchDense<false>(origin, dir, tEnd, u, L, T, samples);
-        }
-        return;
-    }
-    // Large grids: the tree's trilinear density, OpenVDB's leaf spans for empty space, the sun
-    // from the coarser cache.
-    VdbIntersector inter(*m.intersector);  // shallow copy with its own accessor
-    const VdbRay ray(openvdb::Vec3d(origin.x(), origin.y(), origin.z()),
-                     openvdb::Vec3d(dir.x(), dir.y(), dir.z()), 0.0, tEnd);
-    if (!inter.setWorldRay(ray)) {
-        return;
-    }
-    auto acc = m.grid->getConstUnsafeAccessor();
-    const VolumeSettings& s = m.settings;
-    // Index-space ray times are world times / voxel size (uniform voxels).
-    const double step = s.stepSize > 0.0f ? double(s.stepSize) / m.voxel : 1.0;
-    const float dtw = float(step * m.voxel);
-    const double phase = s.jitter ? double(u) : 0.5;
-    std::int64_t count = 0;
-    double t0 = 0.0;
-    double t1 = 0.0;
-    while (inter.march(t0, t1)) {
-        for (double t = (std::ceil(t0 / step - phase) + phase) * step; t <= t1; t += step) {
-            ++count;
-            const openvdb::Vec3d x = inter.getIndexPos(t);
-            const float rho = trilinear(acc, x);
-            if (rho <= 0.0f) {
-                continue;
-            }
-            const Vec3f sigma = m.sigmaT * rho;
-            const Vec3f stepT = expNeg(sigma, dtw);
-            Vec3f sun = m.sunSource;
-            float v = 0.0f;
-            if (m.cached && m.cachedSun(x, v)) {
-                sun = sun.cwiseProduct(m.sunIsT ? Vec3f::Constant(v) : expNeg(m.sigmaT, v));
-            }
-            const Vec3f source = rho * (s.emission + sun + m.skySource);
-            for (int c = 0; c < 3; ++c) {
-                // Exact for a constant source over the step; the limit dtw where sigma = 0.
-                const float w = sigma[c] > 0.0f ? (1.0f - stepT[c]) / sigma[c] : dtw;
-                L[c] += T[c] * source[c] * w;
-            }
-            T = T.cwiseProduct(stepT);
-            if (T.maxCoeff() < s.cutoff) {
-                samples += count;
-                return;
-            }
-        }
-    }
-    samples += count;
+    const March r = !m.dense ? m.marchTree(origin, dir, tEnd, u)
+                    : m.grey ? m.marchDense<true>(origin, dir, tEnd, u)
+                             : m.marchDense<false>(origin, dir, tEnd, u);
+    L = r.L;
+    T = r.T;
+    samples += r.samples;
 }
 
 }  // namespace spindrift::render

@@ -61,7 +61,8 @@ struct VolumeSettings {
 /// VolumeRayIntersector (leaf-node spans of active voxels, dilated by one voxel for the
 /// trilinear footprint) with steps of `stepSize`.
 ///
-/// OpenVDB stays in the translation units: DensityVolume.cpp (and VoxelGrid.cpp).
+/// OpenVDB stays in the translation units: DensityVolume.cpp, ShadowCache.cpp (the cache of
+/// T_sun) and VoxelGrid.cpp.
 class DensityVolume : public VoxelGrid {
 public:
     /// Reads grid `gridName` (a FloatGrid) from a .vdb file, or from a folder's

@@ -7,9 +7,11 @@
 #include "geometry/OpenVdb.h"
 #include "render/VoxelGrid.h"
 
+#include <openvdb/tools/Interpolation.h>
 #include <openvdb/tools/RayIntersector.h>
 
 #include <array>
+#include <cmath>
 #include <cstddef>
 #include <memory>
 #include <span>
@@ -18,6 +20,8 @@ namespace spindrift::render {
 
 using VdbIntersector = openvdb::tools::VolumeRayIntersector<openvdb::FloatGrid>;
 using VdbRay = openvdb::math::Ray<double>;
+using VdbAccessor = openvdb::FloatGrid::ConstUnsafeAccessor;
+using VdbLeaf = openvdb::FloatTree::LeafNodeType;
 
 /// A VoxelGrid's grid, with its voxel size and OpenVDB's ray intersector over the active
 /// voxels, dilated by one voxel: trilinear samples reach a voxel beyond the active ones.
@@ -60,6 +64,37 @@ openvdb::FloatGrid::Ptr denseFloatGrid(const Vec3f& origin,
         }
     }
     return grid;
+}
+
+/// Trilinear interpolation at index position x, the value of OpenVDB's BoxSampler, read
+/// straight from the leaf's voxel buffer when the 2x2x2 stencil lies inside one leaf (for
+/// (7/8)^3 of the positions), else through BoxSampler. Without a leaf there, the stencil
+/// lies in one tile (or the background) and has its constant value.
+inline float trilinear(VdbAccessor& acc, const openvdb::Vec3d& x) {
+    const openvdb::Coord ijk(int(std::floor(x.x())), int(std::floor(x.y())),
+                             int(std::floor(x.z())));
+    const int lx = ijk.x() & int(VdbLeaf::DIM - 1);
+    const int ly = ijk.y() & int(VdbLeaf::DIM - 1);
+    const int lz = ijk.z() & int(VdbLeaf::DIM - 1);
+    if (lx == int(VdbLeaf::DIM - 1) || ly == int(VdbLeaf::DIM - 1) || lz == int(VdbLeaf::DIM - 1)) {
+        return openvdb::tools::BoxSampler::sample(acc, x);
+    }
+    const VdbLeaf* leaf = acc.probeConstLeaf(ijk);
+    if (!leaf) {
+        return acc.getValue(ijk);
+    }
+    const float* v = leaf->buffer().data() + ((lx << 6) | (ly << 3) | lz);
+    const float fx = float(x.x() - ijk.x());
+    const float fy = float(x.y() - ijk.y());
+    const float fz = float(x.z() - ijk.z());
+    // Offsets: +1 in z, +8 in y, +64 in x (LeafNode::coordToOffset).
+    const float c00 = v[0] + fz * (v[1] - v[0]);
+    const float c01 = v[8] + fz * (v[9] - v[8]);
+    const float c10 = v[64] + fz * (v[65] - v[64]);
+    const float c11 = v[72] + fz * (v[73] - v[72]);
+    const float c0 = c00 + fy * (c01 - c00);
+    const float c1 = c10 + fy * (c11 - c10);
+    return c0 + fx * (c1 - c0);
 }
 
 }  // namespace spindrift::render
