@@ -89,6 +89,15 @@ unsigned sceneMask(const ViewSettings& v) {
     return m;
 }
 
+/// Whether any of `views` draws layer `l`.
+bool anyDraws(const std::vector<const ViewSettings*>& views, Layer l) {
+    return std::any_of(views.begin(), views.end(),
+                       [&](const ViewSettings* v) { return v->draws(l); });
+}
+
+/// The scene's first material, the level set's: buildScene adds it before any other.
+constexpr int levelSetMaterial = 0;
+
 }  // namespace
 
 CaseRenderer::CaseRenderer(const Case& run, RenderSettings settings)
@@ -190,10 +199,7 @@ std::vector<fs::path> CaseRenderer::surfaceMeshes(const Instant& t) const {
 }
 
 void CaseRenderer::check(const Instant& t, const std::vector<const ViewSettings*>& views) const {
-    const auto need = [&](Layer l) {
-        return std::any_of(views.begin(), views.end(),
-                           [&](const ViewSettings* v) { return v->draws(l); });
-    };
+    const auto need = [&](Layer l) { return anyDraws(views, l); };
     if (need(Layer::surface)) {
         surfaceMeshes(t);
     }
@@ -267,72 +273,38 @@ void CaseRenderer::check(const Instant& t, const std::vector<const ViewSettings*
     }
 }
 
+/// What the views of one time draw, read once for all of them.
+struct CaseRenderer::Inputs {
+    std::vector<geometry::TriangleMesh> surfaces;
+    std::vector<geometry::TriangleMesh> walls;  ///< at the frame's time
+    std::unique_ptr<DensityVolume> volume;
+    std::unique_ptr<LevelSetSurface> levelSet;
+    std::vector<Vec3f> fluid;
+    std::vector<float> fluidValues;  ///< the scalar the fluid particles are coloured by
+    std::vector<Vec3f> previewPositions;
+    std::vector<Vec3f> foam;
+    std::vector<Index> foamType;
+};
+
+/// How the particles of one time look: colours (and the fluid's colour range) and radii.
+struct CaseRenderer::ParticleLook {
+    explicit ParticleLook(ColorMap map) : cmap(std::move(map)) {}
+
+    ColorMap cmap;
+    std::pair<float, float> range{0.0f, 1.0f};
+    std::vector<Vec3f> fluidColours;
+    float fluidRadius = 0.0f;
+    std::vector<Vec3f> foamColours;
+    float foamRadius = 0.0f;
+};
+
 std::vector<ViewResult> CaseRenderer::render(const Instant& t,
                                              const std::vector<const ViewSettings*>& views,
                                              std::uint32_t frame) {
     check(t, views);
-    const auto need = [&](Layer l) {
-        return std::any_of(views.begin(), views.end(),
-                           [&](const ViewSettings* v) { return v->draws(l); });
-    };
     StageTimes shared;
     auto t0 = Clock::now();
-
-    // Inputs, read once for all views of this time.
-    if (need(Layer::geometry) && !geometryLoaded_) {
-        for (const auto& f : geometryFiles_) {
-            geometry_.push_back(geometry::PlyReader::load(f));
-        }
-        geometryLoaded_ = true;
-    }
-    std::vector<geometry::TriangleMesh> surfaces;
-    if (need(Layer::surface)) {
-        for (const auto& f : surfaceMeshes(t)) {
-            surfaces.push_back(geometry::PlyReader::load(f));
-        }
-    }
-    std::vector<geometry::TriangleMesh> walls;
-    if (need(Layer::boundary)) {
-        walls = boundaryMeshes(t.value);
-    }
-    std::unique_ptr<DensityVolume> volume;
-    std::unique_ptr<LevelSetSurface> levelSet;
-    if (need(Layer::volume)) {
-        volume = DensityVolume::read(run_.setPath(t, "surface"), settings_.volume.grid);
-    }
-    if (need(Layer::levelSet)) {
-        levelSet = LevelSetSurface::read(run_.setPath(t, "surface"), settings_.levelSet.grid);
-    }
-    std::vector<Vec3f> fluid;
-    std::vector<float> fluidValues;
-    if (need(Layer::particles)) {
-        const ParticleLayer& p = settings_.particles;
-        fluid = readVectorField<float>(run_.setPath(t, p.set) / "positions");
-        if (p.field != "none") {
-            fluidValues = scalarOf(readField(run_.setPath(t, p.set) / p.field));
-            if (fluidValues.size() != fluid.size()) {
-                throw Error((run_.setPath(t, p.set) / p.field).string() + ": expected " +
-                            std::to_string(fluid.size()) + " values (as positions), found " +
-                            std::to_string(fluidValues.size()));
-            }
-        }
-    }
-    std::vector<Vec3f> previewPositions;
-    if (need(Layer::screenSpace)) {
-        previewPositions =
-            readVectorField<float>(run_.setPath(t, settings_.screenSpace.set) / "positions");
-    }
-    std::vector<Vec3f> foam;
-    std::vector<Index> foamType;
-    if (need(Layer::whitewater)) {
-        const fs::path dir = run_.setPath(t, settings_.whitewater.set);
-        foam = readVectorField<float>(dir / "positions");
-        foamType = readLabelField(dir / "type");
-        if (foamType.size() != foam.size()) {
-            throw Error((dir / "type").string() + ": expected " + std::to_string(foam.size()) +
-                        " values (as positions), found " + std::to_string(foamType.size()));
-        }
-    }
+    Inputs in = readInputs(t, views);  // the volume is prepared below
     shared.load = secondsSince(t0);
 
     const Environment env(settings_.sky, settings_.sun, settings_.background);
@@ -340,166 +312,39 @@ std::vector<ViewResult> CaseRenderer::render(const Instant& t,
     // mostly serial here: 0.43 s on two threads against 0.49 s on one for a 2M-triangle
     // surface); joined before the first view renders.
     std::future<void> volumeReady;
-    if (volume) {
+    if (in.volume) {
         const int threads = threadCount();
         volumeReady = std::async(std::launch::async, [&, threads] {
             setThreadCount(threads);  // OpenMP's thread count is per thread
-            volume->prepare(settings_.volume.settings, env);
+            in.volume->prepare(settings_.volume.settings, env);
         });
     }
 
-    // Particle colours, once per frame.
     t0 = Clock::now();
-    const ColorMap cmap = ColorMap::byName(settings_.particles.colourMap);
-    std::pair<float, float> range{0.0f, 1.0f};
-    std::vector<Vec3f> fluidColours;
-    float fluidRadius = 0.0f;
-    if (!fluid.empty() || need(Layer::particles)) {
-        fluidRadius = particleRadius(settings_.particles.radius, "particles/radius");
-        if (!fluidValues.empty()) {
-            if (settings_.particles.range) {
-                range = *settings_.particles.range;
-            } else {
-                const auto [lo, hi] = std::minmax_element(fluidValues.begin(), fluidValues.end());
-                range = {*lo, *hi > *lo ? *hi : *lo + 1.0f};
-            }
-            fluidColours.resize(fluid.size());
-            for (std::size_t i = 0; i < fluid.size(); ++i) {
-                fluidColours[i] = cmap.map(fluidValues[i], range.first, range.second);
-            }
-        }
-    }
-    std::vector<Vec3f> foamColours(foam.size());
-    float foamRadius = 0.0f;
-    if (!foam.empty() || need(Layer::whitewater)) {
-        foamRadius = settings_.whitewater.radius > 0.0f
-                         ? settings_.whitewater.radius
-                         : 0.2f * particleRadius(settings_.particles.radius, "whitewater/radius");
-        for (std::size_t i = 0; i < foam.size(); ++i) {
-            foamColours[i] = foamType[i] == 0   ? settings_.whitewater.spray
-                             : foamType[i] == 1 ? settings_.whitewater.foam
-                                                : settings_.whitewater.bubble;
-        }
-    }
+    const ParticleLook look = particleLook(views, in);
     shared.particles = secondsSince(t0);
 
     std::map<unsigned, std::unique_ptr<Scene>> scenes;
     std::vector<ViewResult> results;
-    bool sharedCharged = false;
     bool volumeCharged = false;
     for (const ViewSettings* view : views) {
         ViewResult r;
         r.view = view->name;
-        const unsigned mask = sceneMask(*view);
-        auto& scene = scenes[mask];
-        int levelSetMaterial = 0;
+        auto& scene = scenes[sceneMask(*view)];
         if (!scene) {
-            t0 = Clock::now();
-            scene = std::make_unique<Scene>(settings_.bvhQuality);
-            levelSetMaterial = scene->addMaterial(settings_.levelSet.material);
-            if (view->draws(Layer::geometry)) {
-                const int m = scene->addMaterial(settings_.geometry.material);
-                for (const auto& g : geometry_) {
-                    scene->addMesh(g, m, settings_.geometry.culling,
-                                   settings_.geometry.castShadows);
-                }
-            }
-            if (view->draws(Layer::boundary)) {
-                const int m = scene->addMaterial(settings_.boundary.material);
-                for (const auto& w : walls) {
-                    scene->addMesh(w, m, settings_.boundary.culling,
-                                   settings_.boundary.castShadows);
-                }
-            }
-            if (view->draws(Layer::surface)) {
-                const int m = scene->addMaterial(settings_.surface.material);
-                for (const auto& s : surfaces) {
-                    scene->addMesh(s, m);
-                }
-            }
-            const double meshes = secondsSince(t0);
-            t0 = Clock::now();
-            if (view->draws(Layer::particles)) {
-                scene->addPoints(settings_.particles.shape, fluid, fluidRadius, {}, fluidColours,
-                                 scene->addMaterial(settings_.particles.material));
-            }
-            if (view->draws(Layer::whitewater)) {
-                scene->addPoints(Scene::Kind::spheres, foam, foamRadius, {}, foamColours,
-                                 scene->addMaterial(Material::diffuse(Vec3f::Ones())));
-            }
-            r.times.particles += secondsSince(t0);
-            t0 = Clock::now();
-            scene->commit();
-            r.times.bvh = meshes + secondsSince(t0);
-        } else {
-            levelSetMaterial = 0;  // the level set's material is always the scene's first
+            scene = buildScene(*view, in, look, r.times);
         }
-        for (const auto& s : surfaces) {
-            r.triangles += view->draws(Layer::surface) ? s.triangleCount() : 0;
-        }
-        for (const auto& g : geometry_) {
-            r.triangles += view->draws(Layer::geometry) ? g.triangleCount() : 0;
-        }
-        for (const auto& w : walls) {
-            r.triangles += view->draws(Layer::boundary) ? w.triangleCount() : 0;
-        }
-        r.particles = (view->draws(Layer::particles) ? fluid.size() : 0) +
-                      (view->draws(Layer::whitewater) ? foam.size() : 0) +
-                      (view->draws(Layer::screenSpace) ? previewPositions.size() : 0);
-
+        countPrimitives(*view, in, r);
         if (volumeReady.valid()) {
             volumeReady.get();  // rethrows what the preparation threw
-            shared.volume = volume->prepareSeconds();
+            shared.volume = in.volume->prepareSeconds();
         }
-        RenderOptions options = settings_.options;
-        if (view->samples > 0) {
-            options.samples = view->samples;
-        }
-        options.seed = frame * 7919u + 1u;
-        Renderer renderer(*scene, env, options);
-        if (view->draws(Layer::volume)) {
-            renderer.setVolume(volume.get());
-        }
-        if (view->draws(Layer::levelSet)) {
-            renderer.setLevelSet(levelSet.get(), levelSetMaterial);
-        }
-        const Camera camera = view->camera.camera();
-        RenderOutput out = renderer.render(camera);
-        r.stats = out.stats;
-        r.times.volume += out.stats.volumeSeconds;
-        r.times.surface = std::max(0.0, out.stats.seconds - out.stats.volumeSeconds);
-
-        if (view->draws(Layer::screenSpace)) {
-            t0 = Clock::now();
-            ScreenSpaceSettings ss = settings_.screenSpace.settings;
-            ss.radius = particleRadius(ss.radius, "screenSpace/radius");
-            ScreenSpaceFluid preview(camera, ss);
-            preview.splat(previewPositions);
-            preview.smooth();
-            preview.shade(out.image, out.depth, env);
-            r.times.particles += secondsSince(t0);
-        }
-
-        t0 = Clock::now();
-        if (view->draws(Layer::particles) && settings_.particles.legend && !fluidValues.empty()) {
-            std::string title = settings_.particles.field;
-            if (!fluidValues.empty() && settings_.particles.field == "U") {
-                title = "|U| (m/s)";
-            }
-            ColorLegend{title, range.first, range.second}.draw(out.image, cmap, settings_.toneMap);
-        }
-        r.file = outputPath(view->name, t.name);
-        if (settings_.format == RenderSettings::Format::exr) {
-            out.image.writeExr(r.file, settings_.toneMap.exposure);
-        } else {
-            out.image.writePng(r.file, settings_.toneMap, settings_.alpha);
-        }
-        r.times.write = secondsSince(t0);
-        if (!sharedCharged) {
+        RenderOutput out = renderView(*view, *scene, env, in, frame, r);
+        writeView(*view, t, in, look, out.image, r);
+        if (results.empty()) {
             // Reading inputs and particle colours serve every view: charged to the first.
             r.times.load += shared.load;
             r.times.particles += shared.particles;
-            sharedCharged = true;
         }
         if (!volumeCharged && view->draws(Layer::volume)) {
             r.times.volume += shared.volume;  // the shadow cache, built once for the frame
@@ -508,6 +353,216 @@ std::vector<ViewResult> CaseRenderer::render(const Instant& t,
         results.push_back(std::move(r));
     }
     return results;
+}
+
+CaseRenderer::Inputs CaseRenderer::readInputs(const Instant& t,
+                                              const std::vector<const ViewSettings*>& views) {
+    Inputs in;
+    if (anyDraws(views, Layer::geometry) && !geometryLoaded_) {
+        for (const auto& f : geometryFiles_) {
+            geometry_.push_back(geometry::PlyReader::load(f));
+        }
+        geometryLoaded_ = true;
+    }
+    if (anyDraws(views, Layer::surface)) {
+        for (const auto& f : surfaceMeshes(t)) {
+            in.surfaces.push_back(geometry::PlyReader::load(f));
+        }
+    }
+    if (anyDraws(views, Layer::boundary)) {
+        in.walls = boundaryMeshes(t.value);
+    }
+    if (anyDraws(views, Layer::volume)) {
+        in.volume = DensityVolume::read(run_.setPath(t, "surface"), settings_.volume.grid);
+    }
+    if (anyDraws(views, Layer::levelSet)) {
+        in.levelSet = LevelSetSurface::read(run_.setPath(t, "surface"), settings_.levelSet.grid);
+    }
+    readParticleSets(t, views, in);
+    return in;
+}
+
+void CaseRenderer::readParticleSets(const Instant& t,
+                                    const std::vector<const ViewSettings*>& views,
+                                    Inputs& in) const {
+    if (anyDraws(views, Layer::particles)) {
+        const ParticleLayer& p = settings_.particles;
+        in.fluid = readVectorField<float>(run_.setPath(t, p.set) / "positions");
+        if (p.field != "none") {
+            in.fluidValues = scalarOf(readField(run_.setPath(t, p.set) / p.field));
+            if (in.fluidValues.size() != in.fluid.size()) {
+                throw Error((run_.setPath(t, p.set) / p.field).string() + ": expected " +
+                            std::to_string(in.fluid.size()) + " values (as positions), found " +
+                            std::to_string(in.fluidValues.size()));
+            }
+        }
+    }
+    if (anyDraws(views, Layer::screenSpace)) {
+        in.previewPositions =
+            readVectorField<float>(run_.setPath(t, settings_.screenSpace.set) / "positions");
+    }
+    if (anyDraws(views, Layer::whitewater)) {
+        const fs::path dir = run_.setPath(t, settings_.whitewater.set);
+        in.foam = readVectorField<float>(dir / "positions");
+        in.foamType = readLabelField(dir / "type");
+        if (in.foamType.size() != in.foam.size()) {
+            throw Error((dir / "type").string() + ": expected " + std::to_string(in.foam.size()) +
+                        " values (as positions), found " + std::to_string(in.foamType.size()));
+        }
+    }
+}
+
+CaseRenderer::ParticleLook CaseRenderer::particleLook(const std::vector<const ViewSettings*>& views,
+                                                      const Inputs& in) const {
+    ParticleLook look(ColorMap::byName(settings_.particles.colourMap));
+    if (!in.fluid.empty() || anyDraws(views, Layer::particles)) {
+        look.fluidRadius = particleRadius(settings_.particles.radius, "particles/radius");
+        if (!in.fluidValues.empty()) {
+            if (settings_.particles.range) {
+                look.range = *settings_.particles.range;
+            } else {
+                const auto [lo, hi] =
+                    std::minmax_element(in.fluidValues.begin(), in.fluidValues.end());
+                look.range = {*lo, *hi > *lo ? *hi : *lo + 1.0f};
+            }
+            look.fluidColours.resize(in.fluid.size());
+            for (std::size_t i = 0; i < in.fluid.size(); ++i) {
+                look.fluidColours[i] =
+                    look.cmap.map(in.fluidValues[i], look.range.first, look.range.second);
+            }
+        }
+    }
+    look.foamColours.resize(in.foam.size());
+    if (!in.foam.empty() || anyDraws(views, Layer::whitewater)) {
+        const WhitewaterLayer& w = settings_.whitewater;
+        look.foamRadius = w.radius > 0.0f ? w.radius
+                                          : 0.2f * particleRadius(settings_.particles.radius,
+                                                                  "whitewater/radius");
+        for (std::size_t i = 0; i < in.foam.size(); ++i) {
+            look.foamColours[i] = in.foamType[i] == 0   ? w.spray
+                                  : in.foamType[i] == 1 ? w.foam
+                                                        : w.bubble;
+        }
+    }
+    return look;
+}
+
+std::unique_ptr<Scene> CaseRenderer::buildScene(const ViewSettings& view,
+                                                const Inputs& in,
+                                                const ParticleLook& look,
+                                                StageTimes& times) const {
+    auto t0 = Clock::now();
+    auto scene = std::make_unique<Scene>(settings_.bvhQuality);
+    scene->addMaterial(settings_.levelSet.material);  // the first: levelSetMaterial
+    if (view.draws(Layer::geometry)) {
+        const int m = scene->addMaterial(settings_.geometry.material);
+        for (const auto& g : geometry_) {
+            scene->addMesh(g, m, settings_.geometry.culling, settings_.geometry.castShadows);
+        }
+    }
+    if (view.draws(Layer::boundary)) {
+        const int m = scene->addMaterial(settings_.boundary.material);
+        for (const auto& w : in.walls) {
+            scene->addMesh(w, m, settings_.boundary.culling, settings_.boundary.castShadows);
+        }
+    }
+    if (view.draws(Layer::surface)) {
+        const int m = scene->addMaterial(settings_.surface.material);
+        for (const auto& s : in.surfaces) {
+            scene->addMesh(s, m);
+        }
+    }
+    const double meshes = secondsSince(t0);
+    t0 = Clock::now();
+    if (view.draws(Layer::particles)) {
+        scene->addPoints(settings_.particles.shape, in.fluid, look.fluidRadius, {},
+                         look.fluidColours, scene->addMaterial(settings_.particles.material));
+    }
+    if (view.draws(Layer::whitewater)) {
+        scene->addPoints(Scene::Kind::spheres, in.foam, look.foamRadius, {}, look.foamColours,
+                         scene->addMaterial(Material::diffuse(Vec3f::Ones())));
+    }
+    times.particles += secondsSince(t0);
+    t0 = Clock::now();
+    scene->commit();
+    times.bvh = meshes + secondsSince(t0);
+    return scene;
+}
+
+void CaseRenderer::countPrimitives(const ViewSettings& view,
+                                   const Inputs& in,
+                                   ViewResult& r) const {
+    for (const auto& s : in.surfaces) {
+        r.triangles += view.draws(Layer::surface) ? s.triangleCount() : 0;
+    }
+    for (const auto& g : geometry_) {
+        r.triangles += view.draws(Layer::geometry) ? g.triangleCount() : 0;
+    }
+    for (const auto& w : in.walls) {
+        r.triangles += view.draws(Layer::boundary) ? w.triangleCount() : 0;
+    }
+    r.particles = (view.draws(Layer::particles) ? in.fluid.size() : 0) +
+                  (view.draws(Layer::whitewater) ? in.foam.size() : 0) +
+                  (view.draws(Layer::screenSpace) ? in.previewPositions.size() : 0);
+}
+
+RenderOutput CaseRenderer::renderView(const ViewSettings& view,
+                                      const Scene& scene,
+                                      const Environment& env,
+                                      const Inputs& in,
+                                      std::uint32_t frame,
+                                      ViewResult& r) const {
+    RenderOptions options = settings_.options;
+    if (view.samples > 0) {
+        options.samples = view.samples;
+    }
+    options.seed = frame * 7919u + 1u;
+    Renderer renderer(scene, env, options);
+    if (view.draws(Layer::volume)) {
+        renderer.setVolume(in.volume.get());
+    }
+    if (view.draws(Layer::levelSet)) {
+        renderer.setLevelSet(in.levelSet.get(), levelSetMaterial);
+    }
+    const Camera camera = view.camera.camera();
+    RenderOutput out = renderer.render(camera);
+    r.stats = out.stats;
+    r.times.volume += out.stats.volumeSeconds;
+    r.times.surface = std::max(0.0, out.stats.seconds - out.stats.volumeSeconds);
+
+    if (view.draws(Layer::screenSpace)) {
+        const auto t0 = Clock::now();
+        ScreenSpaceSettings ss = settings_.screenSpace.settings;
+        ss.radius = particleRadius(ss.radius, "screenSpace/radius");
+        ScreenSpaceFluid preview(camera, ss);
+        preview.splat(in.previewPositions);
+        preview.smooth();
+        preview.shade(out.image, out.depth, env);
+        r.times.particles += secondsSince(t0);
+    }
+    return out;
+}
+
+void CaseRenderer::writeView(const ViewSettings& view,
+                             const Instant& t,
+                             const Inputs& in,
+                             const ParticleLook& look,
+                             Image& image,
+                             ViewResult& r) const {
+    const auto t0 = Clock::now();
+    if (view.draws(Layer::particles) && settings_.particles.legend && !in.fluidValues.empty()) {
+        const std::string& field = settings_.particles.field;
+        const std::string title = field == "U" ? "|U| (m/s)" : field;
+        ColorLegend{title, look.range.first, look.range.second}.draw(image, look.cmap,
+                                                                     settings_.toneMap);
+    }
+    r.file = outputPath(view.name, t.name);
+    if (settings_.format == RenderSettings::Format::exr) {
+        image.writeExr(r.file, settings_.toneMap.exposure);
+    } else {
+        image.writePng(r.file, settings_.toneMap, settings_.alpha);
+    }
+    r.times.write = secondsSince(t0);
 }
 
 void CaseRenderer::writeSequence(const std::string& view) const {

@@ -6,6 +6,7 @@
 #include "render/RenderSettings.h"
 
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -73,9 +74,37 @@ public:
     std::vector<geometry::TriangleMesh> boundaryMeshes(double t);
 
 private:
+    struct Inputs;
+    struct ParticleLook;
+
     float particleRadius(float configured, const std::string& key) const;
     std::vector<std::filesystem::path> surfaceMeshes(const Instant& t) const;
-    std::filesystem::path gridFile(const Instant& t, const std::string& grid) const;
+
+    // render's steps: what the views draw, read once per time, the particles' colours, and
+    // per view its scene (shared by views that draw the same layers), image and file.
+    Inputs readInputs(const Instant& t, const std::vector<const ViewSettings*>& views);
+    void readParticleSets(const Instant& t,
+                          const std::vector<const ViewSettings*>& views,
+                          Inputs& in) const;
+    ParticleLook particleLook(const std::vector<const ViewSettings*>& views,
+                              const Inputs& in) const;
+    std::unique_ptr<Scene> buildScene(const ViewSettings& view,
+                                      const Inputs& in,
+                                      const ParticleLook& look,
+                                      StageTimes& times) const;
+    void countPrimitives(const ViewSettings& view, const Inputs& in, ViewResult& r) const;
+    RenderOutput renderView(const ViewSettings& view,
+                            const Scene& scene,
+                            const Environment& env,
+                            const Inputs& in,
+                            std::uint32_t frame,
+                            ViewResult& r) const;
+    void writeView(const ViewSettings& view,
+                   const Instant& t,
+                   const Inputs& in,
+                   const ParticleLook& look,
+                   Image& image,
+                   ViewResult& r) const;
 
     const Case& run_;
     RenderSettings settings_;
