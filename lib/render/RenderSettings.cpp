@@ -116,6 +116,203 @@ Layer layerByName(const Dictionary& d, std::string_view key, const std::string& 
     failKey(d, key, unknownNameMessage(name, names));
 }
 
+Scene::Culling cullingByName(const std::string& name) {
+    return name == "front"  ? Scene::Culling::front
+           : name == "back" ? Scene::Culling::back
+                            : Scene::Culling::none;
+}
+
+/// The top level's sampling, tone-mapping, output and BVH keys.
+void readRendering(const Dictionary& dict, RenderSettings& s) {
+    s.options.samples = dict.getCheckOrDefault<int>("samples", 4, positive, "a positive integer");
+    s.options.maxBounces =
+        dict.getCheckOrDefault<int>("maxBounces", 4, nonNegative, "an integer >= 0");
+    s.options.minWeight = dict.getCheckOrDefault<float>(
+        "minWeight", 0.05f, [](float v) { return v >= 0.0f && v < 1.0f; }, "a number in [0, 1)");
+    s.options.packets = dict.getOrDefault<bool>("packets", true);
+    s.options.tileSize = dict.getCheckOrDefault<int>(
+        "tileSize", 16, [](int v) { return v >= 4 && v <= 256; }, "an integer in [4, 256]");
+    s.toneMap.exposure = dict.getOrDefault<float>("exposure", 0.0f);
+    if (dict.found("gamma")) {
+        const auto& t = dict.tokens("gamma");
+        if (t.size() == 1 && t[0].isWord("srgb")) {
+            s.toneMap.gamma = 0.0f;
+        } else {
+            s.toneMap.gamma = dict.getCheck<float>("gamma", positive, "srgb or a positive gamma");
+        }
+    } else {
+        dict.getOrDefault<std::string>("gamma", "srgb");
+    }
+    s.alpha = dict.getOrDefault<bool>("alpha", false);
+    s.format = choose(dict, "format", {"png", "exr"}) == "exr" ? RenderSettings::Format::exr
+                                                               : RenderSettings::Format::png;
+    const std::string quality = choose(dict, "bvhQuality", {"low", "medium", "high"});
+    s.bvhQuality = quality == "low"      ? Scene::BuildQuality::low
+                   : quality == "medium" ? Scene::BuildQuality::medium
+                                         : Scene::BuildQuality::high;
+}
+
+void readBackground(const Dictionary& d, Environment::Background& b) {
+    const std::string type = choose(d, "type", {"gradient", "uniform", "sky"});
+    if (type == "sky") {
+        b.type = Environment::Background::Type::sky;
+    } else if (type == "uniform") {
+        b.type = Environment::Background::Type::uniform;
+        b.top = colour(d, "colour", b.top);
+    } else {
+        b.top = colour(d, "top", b.top);
+        b.bottom = colour(d, "bottom", b.bottom);
+    }
+}
+
+void readSky(const Dictionary& d, RenderSettings& s) {
+    s.sky.zenith = colour(d, "zenith", s.sky.zenith);
+    s.sky.horizon = colour(d, "horizon", s.sky.horizon);
+    s.sky.ground = colour(d, "ground", s.sky.ground);
+    s.skyUpGiven = d.found("up");
+    s.sky.up = direction(d, "up", s.sky.up);
+    s.sky.intensity =
+        d.getCheckOrDefault<float>("intensity", s.sky.intensity, nonNegative, "an intensity >= 0");
+}
+
+void readSun(const Dictionary& d, RenderSettings& s) {
+    s.sunDirectionGiven = d.found("direction");
+    s.sun.direction = direction(d, "direction", s.sun.direction);
+    s.sun.colour = colour(d, "colour", s.sun.colour);
+    s.sun.intensity =
+        d.getCheckOrDefault<float>("intensity", s.sun.intensity, nonNegative, "an intensity >= 0");
+    s.sun.shadows = d.getOrDefault<bool>("shadows", s.sun.shadows);
+}
+
+void readVolume(const Dictionary& d, VolumeLayer& layer) {
+    VolumeSettings& v = layer.settings;
+    layer.grid = d.getOrDefault<std::string>("grid", layer.grid);
+    v.absorption = colour(d, "absorption", v.absorption);
+    v.scattering = colour(d, "scattering", v.scattering);
+    v.emission = colour(d, "emission", v.emission);
+    v.stepSize = d.getCheckOrDefault<float>("stepSize", 0.0f, nonNegative,
+                                            "a step >= 0 (m; 0 is one voxel)");
+    v.cutoff = d.getCheckOrDefault<float>(
+        "cutoff", v.cutoff, [](float c) { return c >= 0.0f && c < 1.0f; },
+        "a transmittance in [0, 1)");
+    v.jitter = d.getOrDefault<bool>("jitter", v.jitter);
+    v.shadows = d.getOrDefault<bool>("shadows", v.shadows);
+    v.shadowCellVoxels = d.getCheckOrDefault<int>("shadowCellVoxels", 0, nonNegative,
+                                                  "an integer >= 0 (0: automatic)");
+    v.maxStepFactor = d.getCheckOrDefault<int>(
+        "maxStepFactor", v.maxStepFactor, [](int f) { return f >= 1 && f <= 64; },
+        "an integer in [1, 64] (1: every step stepSize)");
+    v.thinStepDepth = d.getCheckOrDefault<float>(
+        "thinStepDepth", v.thinStepDepth, [](float t) { return t > 0.0f; }, "an optical depth > 0");
+}
+
+void readParticles(const Dictionary& d, ParticleLayer& p) {
+    p.set = d.getOrDefault<std::string>("set", p.set);
+    p.field = d.getOrDefault<std::string>("field", p.field);
+    p.radius = radius(d, "radius");
+    p.shape = choose(d, "shape", {"sphere", "disc"}) == "disc" ? Scene::Kind::discs
+                                                               : Scene::Kind::spheres;
+    p.colourMap = d.getOrDefault<std::string>("colourMap", p.colourMap);
+    try {
+        ColorMap::byName(p.colourMap);
+    } catch (const Error&) {
+        failKey(d, "colourMap", unknownNameMessage(p.colourMap, ColorMap::names()));
+    }
+    if (d.found("range")) {
+        const auto& t = d.tokens("range");
+        if (!(t.size() == 1 && t[0].isWord("auto"))) {
+            const auto r = d.get<std::vector<float>>("range");
+            if (r.size() != 2 || !(r[1] > r[0])) {
+                failKey(d, "range", "expected auto or (min max) with max > min");
+            }
+            p.range = std::make_pair(r[0], r[1]);
+        }
+    } else {
+        d.getOrDefault<std::string>("range", "auto");
+    }
+    p.legend = d.getOrDefault<bool>("legend", p.legend);
+    p.material = readMaterial(&d, p.material);
+}
+
+void readWhitewater(const Dictionary& d, WhitewaterLayer& w) {
+    w.set = d.getOrDefault<std::string>("set", w.set);
+    w.radius = radius(d, "radius");
+    w.spray = colour(d, "spray", w.spray);
+    w.foam = colour(d, "foam", w.foam);
+    w.bubble = colour(d, "bubble", w.bubble);
+}
+
+void readScreenSpace(const Dictionary& d, ScreenSpaceLayer& l) {
+    l.set = d.getOrDefault<std::string>("set", l.set);
+    l.settings.radius = radius(d, "radius");
+    const bool flow = choose(d, "smoothing", {"bilateral", "curvatureFlow"}) == "curvatureFlow";
+    l.settings.smoothing = flow ? ScreenSpaceSettings::Smoothing::curvatureFlow
+                                : ScreenSpaceSettings::Smoothing::bilateral;
+    // Curvature flow moves the depth about a pixel per step: it needs tens of steps.
+    l.settings.smoothingIterations = d.getCheckOrDefault<int>("smoothingIterations", flow ? 60 : 3,
+                                                              nonNegative, "an integer >= 0");
+    l.settings.filterRadius = d.getCheckOrDefault<float>("filterRadius", 0.0f, nonNegative,
+                                                         "a radius >= 0 (pixels; 0: automatic)");
+    Material m = readMaterial(&d, l.settings.water);
+    if (m.type != Material::Type::water) {
+        failKey(d, "material/type", "expected water (the preview shades water only)");
+    }
+    l.settings.water = m;
+}
+
+/// A view's `camera` dictionary `c`, `resolution` defaulting to the top level's.
+CameraSettings readCamera(const Dictionary& c, std::pair<int, int> defaultResolution) {
+    CameraSettings cam;
+    cam.projection = choose(c, "type", {"perspective", "orthographic"}) == "orthographic"
+                         ? Camera::Projection::orthographic
+                         : Camera::Projection::perspective;
+    cam.position = c.get<Vec3f>("position");
+    cam.lookAt = c.get<Vec3f>("lookAt");
+    cam.up = direction(c, "up", cam.up);
+    if (cam.projection == Camera::Projection::perspective) {
+        cam.fov = c.getCheckOrDefault<float>(
+            "fov", cam.fov, [](float f) { return f > 0.0f && f < 180.0f; },
+            "a vertical field of view in (0, 180) degrees");
+    } else {
+        cam.viewHeight = c.getCheck<float>("height", positive, "a positive image height (m)");
+    }
+    const auto res = resolution(c, "resolution", defaultResolution);
+    cam.width = res.first;
+    cam.height = res.second;
+    if ((cam.lookAt - cam.position).norm() <= 0.0f) {
+        failKey(c, "lookAt", "expected a point other than the camera position");
+    }
+    if ((cam.lookAt - cam.position).normalized().cross(cam.up.normalized()).norm() < 1e-4f) {
+        failKey(c, "up", "expected a direction not parallel to the view direction");
+    }
+    return cam;
+}
+
+/// View `name` of the `views` dictionary.
+ViewSettings readView(const Dictionary& views,
+                      const std::string& name,
+                      std::pair<int, int> defaultResolution) {
+    if (!views.isDict(name)) {
+        failKey(views, name, "expected a view dictionary { camera { ... } draw (...); }");
+    }
+    const Dictionary& v = views.subDict(name);
+    ViewSettings view;
+    view.name = name;
+    view.camera = readCamera(v.subDict("camera"), defaultResolution);
+    for (const std::string& l : v.get<std::vector<std::string>>("draw")) {
+        const Layer layer = layerByName(v, "draw", l);
+        if (!view.draws(layer)) {
+            view.draw.push_back(layer);
+        }
+    }
+    if (view.draw.empty()) {
+        failKey(v, "draw", "expected at least one layer, e.g. (surface geometry)");
+    }
+    view.samples = v.getCheckOrDefault<int>("samples", 0, nonNegative,
+                                            "an integer >= 0 (0: the global samples)");
+    return view;
+}
+
 }  // namespace
 
 RenderSettings orientToGravity(RenderSettings s, const Vec3f& gravity) {
@@ -166,63 +363,18 @@ Camera CameraSettings::camera() const {
 }
 
 RenderSettings RenderSettings::read(const Dictionary& dict) {
+    // The keys are read in this order, so that of several errors the first in it is reported.
     RenderSettings s;
-    s.options.samples = dict.getCheckOrDefault<int>("samples", 4, positive, "a positive integer");
-    s.options.maxBounces =
-        dict.getCheckOrDefault<int>("maxBounces", 4, nonNegative, "an integer >= 0");
-    s.options.minWeight = dict.getCheckOrDefault<float>(
-        "minWeight", 0.05f, [](float v) { return v >= 0.0f && v < 1.0f; }, "a number in [0, 1)");
-    s.options.packets = dict.getOrDefault<bool>("packets", true);
-    s.options.tileSize = dict.getCheckOrDefault<int>(
-        "tileSize", 16, [](int v) { return v >= 4 && v <= 256; }, "an integer in [4, 256]");
-    s.toneMap.exposure = dict.getOrDefault<float>("exposure", 0.0f);
-    if (dict.found("gamma")) {
-        const auto& t = dict.tokens("gamma");
-        if (t.size() == 1 && t[0].isWord("srgb")) {
-            s.toneMap.gamma = 0.0f;
-        } else {
-            s.toneMap.gamma = dict.getCheck<float>("gamma", positive, "srgb or a positive gamma");
-        }
-    } else {
-        dict.getOrDefault<std::string>("gamma", "srgb");
-    }
-    s.alpha = dict.getOrDefault<bool>("alpha", false);
-    s.format = choose(dict, "format", {"png", "exr"}) == "exr" ? RenderSettings::Format::exr
-                                                               : RenderSettings::Format::png;
-    const std::string quality = choose(dict, "bvhQuality", {"low", "medium", "high"});
-    s.bvhQuality = quality == "low"      ? Scene::BuildQuality::low
-                   : quality == "medium" ? Scene::BuildQuality::medium
-                                         : Scene::BuildQuality::high;
+    readRendering(dict, s);
     const auto defaultResolution = resolution(dict, "resolution", {1280, 720});
-
     if (const Dictionary* d = dict.findDict("background")) {
-        const std::string type = choose(*d, "type", {"gradient", "uniform", "sky"});
-        if (type == "sky") {
-            s.background.type = Environment::Background::Type::sky;
-        } else if (type == "uniform") {
-            s.background.type = Environment::Background::Type::uniform;
-            s.background.top = colour(*d, "colour", s.background.top);
-        } else {
-            s.background.top = colour(*d, "top", s.background.top);
-            s.background.bottom = colour(*d, "bottom", s.background.bottom);
-        }
+        readBackground(*d, s.background);
     }
     if (const Dictionary* d = dict.findDict("sky")) {
-        s.sky.zenith = colour(*d, "zenith", s.sky.zenith);
-        s.sky.horizon = colour(*d, "horizon", s.sky.horizon);
-        s.sky.ground = colour(*d, "ground", s.sky.ground);
-        s.skyUpGiven = d->found("up");
-        s.sky.up = direction(*d, "up", s.sky.up);
-        s.sky.intensity = d->getCheckOrDefault<float>("intensity", s.sky.intensity, nonNegative,
-                                                      "an intensity >= 0");
+        readSky(*d, s);
     }
     if (const Dictionary* d = dict.findDict("sun")) {
-        s.sunDirectionGiven = d->found("direction");
-        s.sun.direction = direction(*d, "direction", s.sun.direction);
-        s.sun.colour = colour(*d, "colour", s.sun.colour);
-        s.sun.intensity = d->getCheckOrDefault<float>("intensity", s.sun.intensity, nonNegative,
-                                                      "an intensity >= 0");
-        s.sun.shadows = d->getOrDefault<bool>("shadows", s.sun.shadows);
+        readSun(*d, s);
     }
     if (const Dictionary* d = dict.findDict("surface")) {
         s.surface.material = readMaterial(d, s.surface.material);
@@ -231,149 +383,36 @@ RenderSettings RenderSettings::read(const Dictionary& dict) {
     if (const Dictionary* d = dict.findDict("geometry")) {
         s.geometry.material = readMaterial(d, s.geometry.material);
         s.geometry.files = d->getOrDefault<std::vector<std::string>>("files", {});
-        const std::string cull = choose(*d, "culling", {"none", "front", "back"});
-        s.geometry.culling = cull == "front"  ? Scene::Culling::front
-                             : cull == "back" ? Scene::Culling::back
-                                              : Scene::Culling::none;
+        s.geometry.culling = cullingByName(choose(*d, "culling", {"none", "front", "back"}));
         s.geometry.castShadows = d->getOrDefault<bool>("castShadows", true);
     }
     if (const Dictionary* d = dict.findDict("boundary")) {
         s.boundary.material = readMaterial(d, s.boundary.material);
         s.boundary.names = d->getOrDefault<std::vector<std::string>>("names", {});
-        const std::string cull = choose(*d, "culling", {"front", "back", "none"});
-        s.boundary.culling = cull == "front"  ? Scene::Culling::front
-                             : cull == "back" ? Scene::Culling::back
-                                              : Scene::Culling::none;
+        s.boundary.culling = cullingByName(choose(*d, "culling", {"front", "back", "none"}));
         s.boundary.castShadows = d->getOrDefault<bool>("castShadows", true);
     }
     if (const Dictionary* d = dict.findDict("volume")) {
-        VolumeSettings& v = s.volume.settings;
-        s.volume.grid = d->getOrDefault<std::string>("grid", s.volume.grid);
-        v.absorption = colour(*d, "absorption", v.absorption);
-        v.scattering = colour(*d, "scattering", v.scattering);
-        v.emission = colour(*d, "emission", v.emission);
-        v.stepSize = d->getCheckOrDefault<float>("stepSize", 0.0f, nonNegative,
-                                                 "a step >= 0 (m; 0 is one voxel)");
-        v.cutoff = d->getCheckOrDefault<float>(
-            "cutoff", v.cutoff, [](float c) { return c >= 0.0f && c < 1.0f; },
-            "a transmittance in [0, 1)");
-        v.jitter = d->getOrDefault<bool>("jitter", v.jitter);
-        v.shadows = d->getOrDefault<bool>("shadows", v.shadows);
-        v.shadowCellVoxels = d->getCheckOrDefault<int>("shadowCellVoxels", 0, nonNegative,
-                                                       "an integer >= 0 (0: automatic)");
-        v.maxStepFactor = d->getCheckOrDefault<int>(
-            "maxStepFactor", v.maxStepFactor, [](int f) { return f >= 1 && f <= 64; },
-            "an integer in [1, 64] (1: every step stepSize)");
-        v.thinStepDepth = d->getCheckOrDefault<float>(
-            "thinStepDepth", v.thinStepDepth, [](float t) { return t > 0.0f; },
-            "an optical depth > 0");
+        readVolume(*d, s.volume);
     }
     if (const Dictionary* d = dict.findDict("levelSet")) {
         s.levelSet.grid = d->getOrDefault<std::string>("grid", s.levelSet.grid);
         s.levelSet.material = readMaterial(d, s.levelSet.material);
     }
     if (const Dictionary* d = dict.findDict("particles")) {
-        ParticleLayer& p = s.particles;
-        p.set = d->getOrDefault<std::string>("set", p.set);
-        p.field = d->getOrDefault<std::string>("field", p.field);
-        p.radius = radius(*d, "radius");
-        p.shape = choose(*d, "shape", {"sphere", "disc"}) == "disc" ? Scene::Kind::discs
-                                                                    : Scene::Kind::spheres;
-        p.colourMap = d->getOrDefault<std::string>("colourMap", p.colourMap);
-        try {
-            ColorMap::byName(p.colourMap);
-        } catch (const Error&) {
-            failKey(*d, "colourMap", unknownNameMessage(p.colourMap, ColorMap::names()));
-        }
-        if (d->found("range")) {
-            const auto& t = d->tokens("range");
-            if (!(t.size() == 1 && t[0].isWord("auto"))) {
-                const auto r = d->get<std::vector<float>>("range");
-                if (r.size() != 2 || !(r[1] > r[0])) {
-                    failKey(*d, "range", "expected auto or (min max) with max > min");
-                }
-                p.range = std::make_pair(r[0], r[1]);
-            }
-        } else {
-            d->getOrDefault<std::string>("range", "auto");
-        }
-        p.legend = d->getOrDefault<bool>("legend", p.legend);
-        p.material = readMaterial(d, p.material);
+        readParticles(*d, s.particles);
     }
     if (const Dictionary* d = dict.findDict("whitewater")) {
-        WhitewaterLayer& w = s.whitewater;
-        w.set = d->getOrDefault<std::string>("set", w.set);
-        w.radius = radius(*d, "radius");
-        w.spray = colour(*d, "spray", w.spray);
-        w.foam = colour(*d, "foam", w.foam);
-        w.bubble = colour(*d, "bubble", w.bubble);
+        readWhitewater(*d, s.whitewater);
     }
     if (const Dictionary* d = dict.findDict("screenSpace")) {
-        ScreenSpaceLayer& l = s.screenSpace;
-        l.set = d->getOrDefault<std::string>("set", l.set);
-        l.settings.radius = radius(*d, "radius");
-        const bool flow =
-            choose(*d, "smoothing", {"bilateral", "curvatureFlow"}) == "curvatureFlow";
-        l.settings.smoothing = flow ? ScreenSpaceSettings::Smoothing::curvatureFlow
-                                    : ScreenSpaceSettings::Smoothing::bilateral;
-        // Curvature flow moves the depth about a pixel per step: it needs tens of steps.
-        l.settings.smoothingIterations = d->getCheckOrDefault<int>(
-            "smoothingIterations", flow ? 60 : 3, nonNegative, "an integer >= 0");
-        l.settings.filterRadius = d->getCheckOrDefault<float>(
-            "filterRadius", 0.0f, nonNegative, "a radius >= 0 (pixels; 0: automatic)");
-        Material m = readMaterial(d, l.settings.water);
-        if (m.type != Material::Type::water) {
-            failKey(*d, "material/type", "expected water (the preview shades water only)");
-        }
-        l.settings.water = m;
+        readScreenSpace(*d, s.screenSpace);
     } else {
         s.screenSpace.settings.radius = 0.0f;
     }
-
     const Dictionary& views = dict.subDict("views");
     for (const std::string& name : views.keys()) {
-        if (!views.isDict(name)) {
-            failKey(views, name, "expected a view dictionary { camera { ... } draw (...); }");
-        }
-        const Dictionary& v = views.subDict(name);
-        ViewSettings view;
-        view.name = name;
-        const Dictionary& c = v.subDict("camera");
-        CameraSettings& cam = view.camera;
-        cam.projection = choose(c, "type", {"perspective", "orthographic"}) == "orthographic"
-                             ? Camera::Projection::orthographic
-                             : Camera::Projection::perspective;
-        cam.position = c.get<Vec3f>("position");
-        cam.lookAt = c.get<Vec3f>("lookAt");
-        cam.up = direction(c, "up", cam.up);
-        if (cam.projection == Camera::Projection::perspective) {
-            cam.fov = c.getCheckOrDefault<float>(
-                "fov", cam.fov, [](float f) { return f > 0.0f && f < 180.0f; },
-                "a vertical field of view in (0, 180) degrees");
-        } else {
-            cam.viewHeight = c.getCheck<float>("height", positive, "a positive image height (m)");
-        }
-        const auto res = resolution(c, "resolution", defaultResolution);
-        cam.width = res.first;
-        cam.height = res.second;
-        if ((cam.lookAt - cam.position).norm() <= 0.0f) {
-            failKey(c, "lookAt", "expected a point other than the camera position");
-        }
-        if ((cam.lookAt - cam.position).normalized().cross(cam.up.normalized()).norm() < 1e-4f) {
-            failKey(c, "up", "expected a direction not parallel to the view direction");
-        }
-        for (const std::string& l : v.get<std::vector<std::string>>("draw")) {
-            const Layer layer = layerByName(v, "draw", l);
-            if (!view.draws(layer)) {
-                view.draw.push_back(layer);
-            }
-        }
-        if (view.draw.empty()) {
-            failKey(v, "draw", "expected at least one layer, e.g. (surface geometry)");
-        }
-        view.samples = v.getCheckOrDefault<int>("samples", 0, nonNegative,
-                                                "an integer >= 0 (0: the global samples)");
-        s.views.push_back(std::move(view));
+        s.views.push_back(readView(views, name, defaultResolution));
     }
     if (s.views.empty()) {
         failKey(dict, "views", "expected at least one view");
