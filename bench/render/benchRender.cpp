@@ -244,7 +244,7 @@ struct SurfaceBenchScene {
     std::vector<Vec3f> tv;
     std::vector<std::array<int, 3>> tt;
     Camera cam =
-        Camera::perspective({5.2f, -2.0f, 2.4f}, {1.8f, 1.5f, 0.2f}, {0, 0, 1}, 45.0f, 1280, 720);
+        Camera::perspective({{5.2f, -2.0f, 2.4f}, {1.8f, 1.5f, 0.2f}, {0, 0, 1}}, 45.0f, 1280, 720);
 
     SurfaceBenchScene() {
         waveSurface(1000, 1015, v, tris, n);
@@ -292,8 +292,8 @@ void surfaceBench(const std::filesystem::path& out) {
             o.samples = 4;
             o.packets = packets;
             Renderer r(scene, env, o);
-            r.render(Camera::perspective({5.2f, -2.0f, 2.4f}, {1.8f, 1.5f, 0.2f}, {0, 0, 1}, 45.0f,
-                                         64, 36));
+            r.render(Camera::perspective({{5.2f, -2.0f, 2.4f}, {1.8f, 1.5f, 0.2f}, {0, 0, 1}},
+                                         45.0f, 64, 36));
             const double c0 = cpuSeconds();
             const RenderOutput res = r.render(cam);
             const double cpu = cpuSeconds() - c0;
@@ -369,7 +369,7 @@ void frameVolume(int rounds) {
     Renderer r(scene, env, o);
     r.setVolume(volume.get());
     const Camera cam =
-        Camera::perspective({5.2f, -2.0f, 2.4f}, {1.8f, 1.5f, 0.2f}, {0, 0, 1}, 45.0f, 1280, 720);
+        Camera::perspective({{5.2f, -2.0f, 2.4f}, {1.8f, 1.5f, 0.2f}, {0, 0, 1}}, 45.0f, 1280, 720);
     double bestPrepare = 1e30;
     double bestRender = 1e30;
     long long samples = 0;
@@ -441,7 +441,7 @@ void volumeBench(const std::filesystem::path& out) {
     const float vfov =
         2.0f * std::atan(std::tan(0.5f * hfov) * 720.0f / 1280.0f) * 180.0f / 3.14159265f;
     const Camera cam =
-        Camera::perspective({1.0f, 1.0f, 4.5f}, {1.0f, 1.0f, 1.0f}, {0, 1, 0}, vfov, 1280, 720);
+        Camera::perspective({{1.0f, 1.0f, 4.5f}, {1.0f, 1.0f, 1.0f}, {0, 1, 0}}, vfov, 1280, 720);
     for (int run = 0; run < 3; ++run) {
         // Equal steps (vdb_render's comparison), without shadows, and with lengthened steps
         // where the medium is thin (the default).

@@ -35,7 +35,10 @@ Camera::Camera(Projection projection, int width, int height, float halfHeight)
     , halfHeight_(halfHeight)
     , halfWidth_(halfHeight * float(width) / float(height)) {}
 
-void Camera::setFrame(const Vec3f& position, const Vec3f& lookAt, const Vec3f& up) {
+void Camera::setFrame(const CameraFrame& frame) {
+    const Vec3f& position = frame.position;
+    const Vec3f& lookAt = frame.lookAt;
+    const Vec3f& up = frame.up;
     const Vec3f forward = lookAt - position;
     if (forward.norm() <= 0.0f) {
         throw Error::at({}, "camera/lookAt", "expected a point other than the camera position");
@@ -50,34 +53,24 @@ void Camera::setFrame(const Vec3f& position, const Vec3f& lookAt, const Vec3f& u
     position_ = position;
 }
 
-Camera Camera::perspective(const Vec3f& position,
-                           const Vec3f& lookAt,
-                           const Vec3f& up,
-                           float fovDegrees,
-                           int width,
-                           int height) {
+Camera Camera::perspective(const CameraFrame& frame, float fovDegrees, int width, int height) {
     checkResolution(width, height);
     if (!(fovDegrees > 0.0f && fovDegrees < 180.0f)) {
         rejectSetting("camera/fov", "a vertical field of view in (0, 180) degrees", fovDegrees);
     }
     Camera c(Projection::perspective, width, height,
              std::tan(0.5f * fovDegrees * std::numbers::pi_v<float> / 180.0f));
-    c.setFrame(position, lookAt, up);
+    c.setFrame(frame);
     return c;
 }
 
-Camera Camera::orthographic(const Vec3f& position,
-                            const Vec3f& lookAt,
-                            const Vec3f& up,
-                            float viewHeight,
-                            int width,
-                            int height) {
+Camera Camera::orthographic(const CameraFrame& frame, float viewHeight, int width, int height) {
     checkResolution(width, height);
     if (!(viewHeight > 0.0f)) {
         rejectSetting("camera/height", "a positive orthographic view height (m)", viewHeight);
     }
     Camera c(Projection::orthographic, width, height, 0.5f * viewHeight);
-    c.setFrame(position, lookAt, up);
+    c.setFrame(frame);
     return c;
 }
 

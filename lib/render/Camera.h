@@ -14,26 +14,23 @@ namespace spindrift::render {
 /// ParaView's and Blender's cameras). Perspective rays start at the camera position with unit
 /// directions; orthographic rays are parallel to `forward` and start on the image plane
 /// through `position`.
+/// Where a camera stands and looks: its position, the point it looks at and the direction
+/// that is up in the image (m; `up` need not be orthogonal to the view direction).
+struct CameraFrame {
+    Vec3f position;
+    Vec3f lookAt;
+    Vec3f up;
+};
+
 class Camera {
 public:
     enum class Projection { perspective, orthographic };
 
     /// Perspective camera. `fovDegrees` is the vertical field of view (0, 180).
-    static Camera perspective(const Vec3f& position,
-                              const Vec3f& lookAt,
-                              const Vec3f& up,
-                              float fovDegrees,
-                              int width,
-                              int height);
-
+    static Camera perspective(const CameraFrame& frame, float fovDegrees, int width, int height);
     /// Orthographic camera whose image spans `viewHeight` metres vertically (and
-    /// viewHeight * width / height horizontally), centred on the line through `position`.
-    static Camera orthographic(const Vec3f& position,
-                               const Vec3f& lookAt,
-                               const Vec3f& up,
-                               float viewHeight,
-                               int width,
-                               int height);
+    /// viewHeight * width / height horizontally), centred on the line through the position.
+    static Camera orthographic(const CameraFrame& frame, float viewHeight, int width, int height);
 
     /// Ray through image position (x, y) in pixels: origin (m) and unit direction.
     void generateRay(float x, float y, Vec3f& origin, Vec3f& direction) const;
@@ -63,7 +60,7 @@ public:
 
 private:
     Camera(Projection projection, int width, int height, float halfHeight);
-    void setFrame(const Vec3f& position, const Vec3f& lookAt, const Vec3f& up);
+    void setFrame(const CameraFrame& frame);
 
     Projection projection_ = Projection::perspective;
     Vec3f position_ = Vec3f::Zero();

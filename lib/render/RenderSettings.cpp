@@ -357,9 +357,9 @@ bool ViewSettings::draws(Layer l) const {
 
 Camera CameraSettings::camera() const {
     if (projection == Camera::Projection::orthographic) {
-        return Camera::orthographic(position, lookAt, up, viewHeight, width, height);
+        return Camera::orthographic({position, lookAt, up}, viewHeight, width, height);
     }
-    return Camera::perspective(position, lookAt, up, fov, width, height);
+    return Camera::perspective({position, lookAt, up}, fov, width, height);
 }
 
 RenderSettings RenderSettings::read(const Dictionary& dict) {

@@ -12,7 +12,7 @@ namespace {
 
 TEST(Camera, PerspectiveRaysProjectBackToTheirPixel) {
     const Camera cam =
-        Camera::perspective({1, -3, 2}, {0.2f, 0.1f, 0.3f}, {0, 0, 1}, 50.0f, 640, 360);
+        Camera::perspective({{1, -3, 2}, {0.2f, 0.1f, 0.3f}, {0, 0, 1}}, 50.0f, 640, 360);
     for (float x : {0.0f, 13.5f, 320.0f, 639.9f}) {
         for (float y : {0.0f, 180.0f, 359.0f}) {
             Vec3f o;
@@ -31,7 +31,7 @@ TEST(Camera, PerspectiveRaysProjectBackToTheirPixel) {
 
 TEST(Camera, VerticalFieldOfViewSpansTheImageHeight) {
     const float fov = 60.0f;
-    const Camera cam = Camera::perspective({0, 0, 0}, {1, 0, 0}, {0, 0, 1}, fov, 200, 100);
+    const Camera cam = Camera::perspective({{0, 0, 0}, {1, 0, 0}, {0, 0, 1}}, fov, 200, 100);
     Vec3f o;
     Vec3f top;
     Vec3f bottom;
@@ -50,7 +50,7 @@ TEST(Camera, VerticalFieldOfViewSpansTheImageHeight) {
 }
 
 TEST(Camera, OrthographicRaysAreParallelAndSpanTheViewHeight) {
-    const Camera cam = Camera::orthographic({0, 0, 5}, {0, 0, 0}, {0, 1, 0}, 2.0f, 400, 200);
+    const Camera cam = Camera::orthographic({{0, 0, 5}, {0, 0, 0}, {0, 1, 0}}, 2.0f, 400, 200);
     Vec3f o1;
     Vec3f d1;
     Vec3f o2;
@@ -67,8 +67,8 @@ TEST(Camera, OrthographicRaysAreParallelAndSpanTheViewHeight) {
 
 TEST(Camera, SixteenRaysAtOnceMatchOneByOne) {
     for (const Camera& cam :
-         {Camera::perspective({1, -3, 2}, {0.2f, 0.1f, 0.3f}, {0, 0, 1}, 50.0f, 640, 360),
-          Camera::orthographic({0, 0, 5}, {0, 0, 0}, {0, 1, 0}, 3.0f, 640, 360)}) {
+         {Camera::perspective({{1, -3, 2}, {0.2f, 0.1f, 0.3f}, {0, 0, 1}}, 50.0f, 640, 360),
+          Camera::orthographic({{0, 0, 5}, {0, 0, 0}, {0, 1, 0}}, 3.0f, 640, 360)}) {
         float x[16];
         float y[16];
         for (int i = 0; i < 16; ++i) {
@@ -95,10 +95,10 @@ TEST(Camera, SixteenRaysAtOnceMatchOneByOne) {
 }
 
 TEST(Camera, RejectsDegenerateSettings) {
-    EXPECT_THROW(Camera::perspective({0, 0, 0}, {0, 0, 0}, {0, 0, 1}, 40, 10, 10), Error);
-    EXPECT_THROW(Camera::perspective({0, 0, 0}, {0, 0, 1}, {0, 0, 1}, 40, 10, 10), Error);
-    EXPECT_THROW(Camera::perspective({0, 0, 0}, {1, 0, 0}, {0, 0, 1}, 180, 10, 10), Error);
-    EXPECT_THROW(Camera::orthographic({0, 0, 0}, {1, 0, 0}, {0, 0, 1}, 1, 0, 10), Error);
+    EXPECT_THROW(Camera::perspective({{0, 0, 0}, {0, 0, 0}, {0, 0, 1}}, 40, 10, 10), Error);
+    EXPECT_THROW(Camera::perspective({{0, 0, 0}, {0, 0, 1}, {0, 0, 1}}, 40, 10, 10), Error);
+    EXPECT_THROW(Camera::perspective({{0, 0, 0}, {1, 0, 0}, {0, 0, 1}}, 180, 10, 10), Error);
+    EXPECT_THROW(Camera::orthographic({{0, 0, 0}, {1, 0, 0}, {0, 0, 1}}, 1, 0, 10), Error);
 }
 
 }  // namespace

@@ -93,7 +93,7 @@ TEST(DensityVolume, SlabTransmitsExpMinusSigmaLOfTheBackground) {
     renderer.setVolume(volume.get());
     // Looking down through the middle of the slab (x, y in [0.1, 0.7] m).
     const Camera cam =
-        Camera::orthographic({0.39f, 0.39f, 2.0f}, {0.39f, 0.39f, 0.0f}, {0, 1, 0}, 0.5f, 32, 32);
+        Camera::orthographic({{0.39f, 0.39f, 2.0f}, {0.39f, 0.39f, 0.0f}, {0, 1, 0}}, 0.5f, 32, 32);
     const RenderOutput out = renderer.render(cam);
     for (int c = 0; c < 3; ++c) {
         const float expected = std::exp(-sigma[c] * L);

@@ -66,7 +66,7 @@ TEST(LevelSetSurface, SphereCoversPiRSquaredPixelsWithoutAMesh) {
     const int n = 200;
     const float view = 0.8f;
     const RenderOutput out =
-        renderer.render(Camera::orthographic({0, 0, 2}, {0, 0, 0}, {0, 1, 0}, view, n, n));
+        renderer.render(Camera::orthographic({{0, 0, 2}, {0, 0, 0}, {0, 1, 0}}, view, n, n));
     std::size_t hits = 0;
     for (auto id : out.geomId) {
         hits += id == Renderer::levelSetId;

@@ -21,7 +21,7 @@ constexpr float pi = std::numbers::pi_v<float>;
 
 /// A camera looking down -z at the origin from z = 10, `viewHeight` metres tall.
 Camera topOrtho(float viewHeight, int w, int h) {
-    return Camera::orthographic({0, 0, 10}, {0, 0, 0}, {0, 1, 0}, viewHeight, w, h);
+    return Camera::orthographic({{0, 0, 10}, {0, 0, 0}, {0, 1, 0}}, viewHeight, w, h);
 }
 
 RenderOptions exactOptions() {
@@ -130,7 +130,7 @@ TEST(Renderer, ParticleRenderHitsEveryVisibleParticle) {
         const int w = 320;
         const int h = 240;
         const Camera cam =
-            Camera::perspective({0.3f, -4.0f, 0.5f}, {0, 0, 0}, {0, 0, 1}, 40.0f, w, h);
+            Camera::perspective({{0.3f, -4.0f, 0.5f}, {0, 0, 0}, {0, 0, 1}}, 40.0f, w, h);
         Renderer renderer(scene, env, exactOptions());
         const RenderOutput out = renderer.render(cam);
         int visible = 0;
@@ -252,7 +252,7 @@ TEST(Renderer, PacketsAndSingleRaysAgree) {
     RenderOptions o;
     o.samples = 2;
     const Camera cam =
-        Camera::perspective({1.5f, -2.5f, 1.5f}, {0, 0, 0.3f}, {0, 0, 1}, 45.0f, 67, 45);
+        Camera::perspective({{1.5f, -2.5f, 1.5f}, {0, 0, 0.3f}, {0, 0, 1}}, 45.0f, 67, 45);
     o.packets = true;
     const RenderOutput a = Renderer(scene, env, o).render(cam);
     o.packets = false;
@@ -315,7 +315,7 @@ TEST(Renderer, CutBranchesKeepTheImage) {
     scene.commit();
     Environment env;
     const Camera cam =
-        Camera::perspective({1.5f, -2.5f, 1.5f}, {0, 0, 0.3f}, {0, 0, 1}, 45.0f, 96, 64);
+        Camera::perspective({{1.5f, -2.5f, 1.5f}, {0, 0, 0.3f}, {0, 0, 1}}, 45.0f, 96, 64);
     RenderOptions o;
     o.samples = 1;
     o.minWeight = 0.0f;
@@ -362,7 +362,7 @@ TEST(Renderer, DiffuseFloorUnderSunMatchesLambert) {
     shadowed.addMesh(test::box({-5, -5, -1}, {5, 5, 0}), white);
     shadowed.addMesh(test::box({-0.2f, -0.2f, 1}, {0.2f, 0.2f, 1.1f}), white);
     shadowed.commit();
-    const Camera cam = Camera::perspective({0, -3, 3}, {0, 0, 0}, {0, 0, 1}, 30.0f, 64, 64);
+    const Camera cam = Camera::perspective({{0, -3, 3}, {0, 0, 0}, {0, 0, 1}}, 30.0f, 64, 64);
     const RenderOutput s = Renderer(shadowed, env, exactOptions()).render(cam);
     float px = 0.0f;
     float py = 0.0f;

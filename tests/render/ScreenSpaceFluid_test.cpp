@@ -11,7 +11,7 @@ namespace spindrift::render {
 namespace {
 
 TEST(ScreenSpaceFluid, OneParticleSplatsASphereDepthAndChord) {
-    const Camera cam = Camera::orthographic({0, 0, 5}, {0, 0, 0}, {0, 1, 0}, 1.0f, 101, 101);
+    const Camera cam = Camera::orthographic({{0, 0, 5}, {0, 0, 0}, {0, 1, 0}}, 1.0f, 101, 101);
     ScreenSpaceSettings s;
     s.radius = 0.1f;  // 10.1 pixels
     ScreenSpaceFluid ssf(cam, s);
@@ -38,7 +38,7 @@ TEST(ScreenSpaceFluid, OneParticleSplatsASphereDepthAndChord) {
 TEST(ScreenSpaceFluid, SmoothingFlattensAParticleLayer) {
     // A layer of particles on a lattice facing the camera: splatted, its depth is bumpy (sphere
     // caps); the bilateral filter should reduce the bumps and keep the mean.
-    const Camera cam = Camera::orthographic({0, 0, 5}, {0, 0, 0}, {0, 1, 0}, 1.0f, 128, 128);
+    const Camera cam = Camera::orthographic({{0, 0, 5}, {0, 0, 0}, {0, 1, 0}}, 1.0f, 128, 128);
     ScreenSpaceSettings s;
     s.radius = 0.02f;
     std::vector<Vec3f> layer;
@@ -108,8 +108,8 @@ TEST(ScreenSpaceFluid, CurvatureFlowFlattensANoisyLayer) {
     // radius (a fixed pseudo-random pattern): a noisy flat depth map.
     for (const bool perspective : {false, true}) {
         const Camera cam =
-            perspective ? Camera::perspective({0, 0, 5}, {0, 0, 0}, {0, 1, 0}, 11.4f, 128, 128)
-                        : Camera::orthographic({0, 0, 5}, {0, 0, 0}, {0, 1, 0}, 1.0f, 128, 128);
+            perspective ? Camera::perspective({{0, 0, 5}, {0, 0, 0}, {0, 1, 0}}, 11.4f, 128, 128)
+                        : Camera::orthographic({{0, 0, 5}, {0, 0, 0}, {0, 1, 0}}, 1.0f, 128, 128);
         ScreenSpaceSettings s;
         s.radius = 0.02f;
         s.smoothing = ScreenSpaceSettings::Smoothing::curvatureFlow;
@@ -147,7 +147,7 @@ TEST(ScreenSpaceFluid, CurvatureFlowFlattensANoisyLayer) {
 }
 
 TEST(ScreenSpaceFluid, CurvatureFlowKeepsASpheresSilhouette) {
-    const Camera cam = Camera::orthographic({0, 0, 5}, {0, 0, 0}, {0, 1, 0}, 1.0f, 101, 101);
+    const Camera cam = Camera::orthographic({{0, 0, 5}, {0, 0, 0}, {0, 1, 0}}, 1.0f, 101, 101);
     ScreenSpaceSettings s;
     s.radius = 0.3f;  // 30.3 pixels
     s.smoothing = ScreenSpaceSettings::Smoothing::curvatureFlow;
