@@ -32,28 +32,29 @@ T outer(T t) {
     return t * t * t * (S(1) / 6);
 }
 
-/// f(q) for a scalar q >= 0.
+/// scale * f(q) for a scalar q >= 0 (the scale applied inside each branch: a caller's
+/// normalisation costs no select between computed pieces).
 template <class T>
-T f(T q) {
+T f(T q, T scale = T(1)) {
     if (q < 1) {
-        return inner(q);
+        return scale * inner(q);
     }
     if (q < 2) {
-        return outer(T(2) - q);
+        return scale * outer(T(2) - q);
     }
     return T(0);
 }
 
-/// (df/dq) / q for a scalar q >= 0: -2 + 3/2 q inside, -(2 - q)^2 / (2q) outside, zero
-/// beyond 2; finite at q = 0 (df/dq vanishes there linearly).
+/// scale * (df/dq) / q for a scalar q >= 0: -2 + 3/2 q inside, -(2 - q)^2 / (2q) outside,
+/// zero beyond 2; finite at q = 0 (df/dq vanishes there linearly).
 template <class T>
-T gradOverQ(T q) {
+T gradOverQ(T q, T scale = T(1)) {
     if (q < 1) {
-        return T(-2) + T(1.5) * q;
+        return scale * (T(-2) + T(1.5) * q);
     }
     if (q < 2) {
         const T t = 2 - q;
-        return -T(0.5) * t * t / q;
+        return scale * (-T(0.5) * t * t / q);
     }
     return T(0);
 }

@@ -37,38 +37,59 @@ public:
         wall_.resize(n);
     }
 
-    /// Caches the fluid pair in CSR slot `slot`, g = m grad W_ij, and adds it to s. Sweeps in
-    /// parallel over particles write disjoint slots.
-    void addFluid(Sums& s, std::int64_t slot, Real gx, Real gy, Real gz) {
-        Real* g = pair_.data() + 3 * slot;
-        g[0] = gx;
-        g[1] = gy;
-        g[2] = gz;
-        s.ax += gx;
-        s.ay += gy;
-        s.az += gz;
-        s.sq += gx * gx + gy * gy + gz * gz;
-    }
-    /// Adds a wall pair's g = psi_b grad W_ib to s.
-    static void addWall(Sums& s, Real gx, Real gy, Real gz) {
-        s.bx += gx;
-        s.by += gy;
-        s.bz += gz;
-    }
+    /// What a sweep that fills the cache writes through: raw pointers taken once per sweep,
+    /// so the hot loop loads no vector's data pointer per pair. Sweeps in parallel over
+    /// particles write disjoint slots and particles.
+    class Writer {
+    public:
+        /// Caches the fluid pair in CSR slot `slot`, g = m grad W_ij, and adds it to s.
+        void addFluid(Sums& s, std::int64_t slot, Real gx, Real gy, Real gz) const {
+            Real* g = pair_ + 3 * slot;
+            g[0] = gx;
+            g[1] = gy;
+            g[2] = gz;
+            s.ax += gx;
+            s.ay += gy;
+            s.az += gz;
+            s.sq += gx * gx + gy * gy + gz * gz;
+        }
+        /// Adds a wall pair's g = psi_b grad W_ib to s.
+        static void addWall(Sums& s, Real gx, Real gy, Real gz) {
+            s.bx += gx;
+            s.by += gy;
+            s.bz += gz;
+        }
+        /// Stores particle i's S and B. Returns the self term of the mirrored-wall solve,
+        /// mirroredWallSelfTerm + sum_j |m grad W_ij|^2, at least `floor`: it tends to zero
+        /// for a particle whose neighbours crowd onto it (grad W vanishes at r = 0), and both
+        /// solvers divide by it.
+        Real store(std::int64_t i, const Sums& s, Real floor) const {
+            const Real sx = s.ax + s.bx, sy = s.ay + s.by, sz = s.az + s.bz;
+            SX_[i] = sx;
+            SY_[i] = sy;
+            SZ_[i] = sz;
+            BX_[i] = s.bx;
+            BY_[i] = s.by;
+            BZ_[i] = s.bz;
+            return std::max(mirroredWallSelfTerm(sx, sy, sz, s.bx, s.by, s.bz) + s.sq, floor);
+        }
 
-    /// Stores particle i's S and B. Returns the self term of the mirrored-wall solve,
-    /// mirroredWallSelfTerm + sum_j |m grad W_ij|^2, at least `floor`: it tends to zero for a
-    /// particle whose neighbours crowd onto it (grad W vanishes at r = 0), and both solvers
-    /// divide by it.
-    Real store(std::int64_t i, const Sums& s, Real floor) {
-        const Real sx = s.ax + s.bx, sy = s.ay + s.by, sz = s.az + s.bz;
-        sum_.x()[i] = sx;
-        sum_.y()[i] = sy;
-        sum_.z()[i] = sz;
-        wall_.x()[i] = s.bx;
-        wall_.y()[i] = s.by;
-        wall_.z()[i] = s.bz;
-        return std::max(mirroredWallSelfTerm(sx, sy, sz, s.bx, s.by, s.bz) + s.sq, floor);
+    private:
+        friend class CachedPairGradients;
+        Real* pair_;
+        Real *SX_, *SY_, *SZ_, *BX_, *BY_, *BZ_;
+    };
+    /// The writer of a sweep (after resize()).
+    Writer writer() {
+        Writer w;
+        w.pair_ = pair_.data();
+        w.SX_ = sum_.x();
+        w.SY_ = sum_.y();
+        w.SZ_ = sum_.z();
+        w.BX_ = wall_.x();
+        w.BY_ = wall_.y();
+        w.BZ_ = wall_.z();
+        return w;
     }
 
     /// c_i (S_i + B_i) + sum_j c_j m grad W_ij into (ox, oy, oz).

@@ -52,6 +52,7 @@ void DivergenceFreeSolver::prepare(const K& k, FluidSystem& system) {
     const Real floor = Real(0.25) * system.latticeGradientSum();
     const std::size_t n = fluid.size();
     gradients_.resize(system.search().fluidNeighbours().indices().size(), n);
+    const CachedPairGradients::Writer cache = gradients_.writer();
     wallRate_.resize(n);
     alpha_.resize(n);
     rate_.resize(n);
@@ -69,7 +70,7 @@ void DivergenceFreeSolver::prepare(const K& k, FluidSystem& system) {
             w += k.W(r);
             const Real f = m * k.gradFactor(r);
             const Real gx = f * ij.dx, gy = f * ij.dy, gz = f * ij.dz;
-            gradients_.addFluid(sums, ij.slot, gx, gy, gz);
+            cache.addFluid(sums, ij.slot, gx, gy, gz);
             div += (ui - pv.UX[j]) * gx + (vi - pv.UY[j]) * gy + (wi - pv.UZ[j]) * gz;
         });
         Real density = m * w;
@@ -81,14 +82,14 @@ void DivergenceFreeSolver::prepare(const K& k, FluidSystem& system) {
                 density += pv.psi[b] * k.W(r);
                 const Real f = pv.psi[b] * k.gradFactor(r);
                 const Real gx = f * ib.dx, gy = f * ib.dy, gz = f * ib.dz;
-                CachedPairGradients::addWall(sums, gx, gy, gz);
+                CachedPairGradients::Writer::addWall(sums, gx, gy, gz);
                 wall += pv.BUX[b] * gx + pv.BUY[b] * gy + pv.BUZ[b] * gz;
             });
         }
         wallRate_[i] = wall;
         rho[i] = density;
         // eq. (12) [BK17]
-        alpha_[i] = density / gradients_.store(i, sums, floor);
+        alpha_[i] = density / cache.store(i, sums, floor);
         rate_[i] = div + ui * sums.bx + vi * sums.by + wi * sums.bz - wall;
     });
     prepared_ = true;

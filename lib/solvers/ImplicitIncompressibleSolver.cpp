@@ -57,6 +57,7 @@ void ImplicitIncompressibleSolver::setUp(const K& k, FluidSystem& system, Real d
     const Real floor = Real(0.25) * system.latticeGradientSum();
     const std::size_t n = fluid.size();
     gradients_.resize(system.search().fluidNeighbours().indices().size(), n);
+    const CachedPairGradients::Writer cache = gradients_.writer();
     D_.resize(n);
     aii_.resize(n);
     rhoAdv_.resize(n);
@@ -74,7 +75,7 @@ void ImplicitIncompressibleSolver::setUp(const K& k, FluidSystem& system, Real d
             const Index j = ij.j;
             const Real f = m * gradient;
             const Real gx = f * ij.dx, gy = f * ij.dy, gz = f * ij.dz;
-            gradients_.addFluid(sums, ij.slot, gx, gy, gz);
+            cache.addFluid(sums, ij.slot, gx, gy, gz);
             div += (ui - UX[j] - dt * AX[j]) * gx + (vi - UY[j] - dt * AY[j]) * gy +
                    (wi - UZ[j] - dt * AZ[j]) * gz;
         });
@@ -83,7 +84,7 @@ void ImplicitIncompressibleSolver::setUp(const K& k, FluidSystem& system, Real d
                 const Index b = ib.j;
                 const Real f = pv.psi[b] * gradient;
                 const Real gx = f * ib.dx, gy = f * ib.dy, gz = f * ib.dz;
-                CachedPairGradients::addWall(sums, gx, gy, gz);
+                CachedPairGradients::Writer::addWall(sums, gx, gy, gz);
                 div += (ui - pv.BUX[b]) * gx + (vi - pv.BUY[b]) * gy + (wi - pv.BUZ[b]) * gz;
             });
         }
@@ -93,7 +94,7 @@ void ImplicitIncompressibleSolver::setUp(const K& k, FluidSystem& system, Real d
         // d_ii = -dt^2 / rho_i^2 (A + 2B), d_ji = dt^2 m / rho_i^2 grad W_ij (IISPH eq. 12),
         // at least its one-sided value (see the top of this file), bounded away from zero
         // for the Jacobi update that divides by it.
-        aii_[i] = -wi2 * gradients_.store(i, sums, floor);
+        aii_[i] = -wi2 * cache.store(i, sums, floor);
         rhoAdv_[i] = ri + dt * div;
         w_[i] = wi2;
         const Real p0 = warm * p[i];

@@ -14,8 +14,8 @@ struct CubicSplineShape {
     static constexpr KernelShapeConstants constants{"cubicSpline", 2, cubicSpline::normalisation,
                                                     1};
 
-    static Real w(Real q) { return cubicSpline::f(q); }
-    static Real gradOverQ(Real q) { return cubicSpline::gradOverQ(q); }
+    static Real w(Real q, Real scale) { return cubicSpline::f(q, scale); }
+    static Real gradOverQ(Real q, Real scale) { return cubicSpline::gradOverQ(q, scale); }
 };
 using CubicSplineKernel = RadialKernel<CubicSplineShape>;
 

@@ -18,13 +18,19 @@ struct Poly6Shape {
     /// gradScale from d/dq (1 - q^2)^3 = -6 q (1 - q^2)^2.
     static constexpr KernelShapeConstants constants{"poly6", 1, 315 / (64 * std::numbers::pi), -6};
 
-    static Real w(Real q) {
+    static Real w(Real q, Real scale) {
+        if (q >= 1) {
+            return 0;
+        }
         const Real t = 1 - q * q;
-        return t * t * t;
+        return scale * (t * t * t);
     }
-    static Real gradOverQ(Real q) {
+    static Real gradOverQ(Real q, Real scale) {
+        if (q >= 1) {
+            return 0;
+        }
         const Real t = 1 - q * q;
-        return t * t;
+        return scale * (t * t);
     }
 };
 using Poly6Kernel = RadialKernel<Poly6Shape>;

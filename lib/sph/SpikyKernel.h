@@ -18,14 +18,20 @@ struct SpikyShape {
     /// gradScale from dw/dq = -3 (1 - q)^2.
     static constexpr KernelShapeConstants constants{"spiky", 1, 15 / std::numbers::pi, -3};
 
-    static Real w(Real q) {
+    static Real w(Real q, Real scale) {
+        if (q >= 1) {
+            return 0;
+        }
         const Real t = 1 - q;
-        return t * t * t;
+        return scale * (t * t * t);
     }
     /// (1 - q)^2 / q, diverging as q -> 0: 0 there by the convention above.
-    static Real gradOverQ(Real q) {
+    static Real gradOverQ(Real q, Real scale) {
+        if (q >= 1) {
+            return 0;
+        }
         const Real t = 1 - q;
-        return q > 0 ? t * t / q : Real(0);
+        return scale * (q > 0 ? t * t / q : Real(0));
     }
 };
 using SpikyKernel = RadialKernel<SpikyShape>;

@@ -18,14 +18,20 @@ struct WendlandC2Shape {
     static constexpr KernelShapeConstants constants{"wendlandC2", 1, 21 / (2 * std::numbers::pi),
                                                     -20};
 
-    static Real w(Real q) {
+    static Real w(Real q, Real scale) {
+        if (q >= 1) {
+            return 0;
+        }
         const Real t = 1 - q;
         const Real t2 = t * t;
-        return t2 * t2 * (1 + 4 * q);
+        return scale * (t2 * t2 * (1 + 4 * q));
     }
-    static Real gradOverQ(Real q) {
+    static Real gradOverQ(Real q, Real scale) {
+        if (q >= 1) {
+            return 0;
+        }
         const Real t = 1 - q;
-        return t * t * t;
+        return scale * (t * t * t);
     }
 };
 using WendlandC2Kernel = RadialKernel<WendlandC2Shape>;

@@ -15,15 +15,21 @@ struct WendlandC4Shape {
     static constexpr KernelShapeConstants constants{"wendlandC4", 1, 495 / (32 * std::numbers::pi),
                                                     -56.0 / 3};
 
-    static Real w(Real q) {
+    static Real w(Real q, Real scale) {
+        if (q >= 1) {
+            return 0;
+        }
         const Real t = 1 - q;
         const Real t2 = t * t;
-        return t2 * t2 * t2 * (1 + 6 * q + Real(35) / 3 * q * q);
+        return scale * (t2 * t2 * t2 * (1 + 6 * q + Real(35) / 3 * q * q));
     }
-    static Real gradOverQ(Real q) {
+    static Real gradOverQ(Real q, Real scale) {
+        if (q >= 1) {
+            return 0;
+        }
         const Real t = 1 - q;
         const Real t2 = t * t;
-        return t2 * t2 * t * (1 + 5 * q);
+        return scale * (t2 * t2 * t * (1 + 5 * q));
     }
 };
 using WendlandC4Kernel = RadialKernel<WendlandC4Shape>;
