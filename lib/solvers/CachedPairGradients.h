@@ -76,21 +76,19 @@ public:
 
     private:
         friend class CachedPairGradients;
+        Writer(Real* pair, sph::VectorField& sum, sph::VectorField& wall)
+            : pair_(pair)
+            , SX_(sum.x())
+            , SY_(sum.y())
+            , SZ_(sum.z())
+            , BX_(wall.x())
+            , BY_(wall.y())
+            , BZ_(wall.z()) {}
         Real* pair_;
         Real *SX_, *SY_, *SZ_, *BX_, *BY_, *BZ_;
     };
     /// The writer of a sweep (after resize()).
-    Writer writer() {
-        Writer w;
-        w.pair_ = pair_.data();
-        w.SX_ = sum_.x();
-        w.SY_ = sum_.y();
-        w.SZ_ = sum_.z();
-        w.BX_ = wall_.x();
-        w.BY_ = wall_.y();
-        w.BZ_ = wall_.z();
-        return w;
-    }
+    Writer writer() { return Writer(pair_.data(), sum_, wall_); }
 
     /// c_i (S_i + B_i) + sum_j c_j m grad W_ij into (ox, oy, oz).
     void pressureTerm(
