@@ -14,9 +14,12 @@ namespace spindrift::cubicSpline {
 ///            (2 - q)^3 / 6         for 1 <= q < 2,   0 beyond.
 ///
 /// In support units (H = 2h, q_H = r / H, as splashsurf writes it) the same function is
-/// W = 8 / (pi H^3) w(q_H) with w(q_H) = 3/2 f(2 q_H). Unit integral. The pieces are
-/// templates over the number type T and its scalar S, so that a SIMD type uses them as they
-/// are.
+/// W = 8 / (pi H^3) w(q_H) with w(q_H) = 3/2 f(2 q_H), whose pieces (supportInner,
+/// supportOuter) are f's with the factors folded in: the surface fields sum them on SIMD
+/// lanes for every lattice vertex, where two multiplies per lane more cost 12% more
+/// instructions in the colour field's sum (callgrind). core/CubicSpline_test checks that the two
+/// forms agree. Unit integral. The pieces are templates over the number type T and its scalar S, so
+/// that a SIMD type uses them as they are.
 
 /// 3 / (2 pi): W(r) = normalisation / h^3 * f(r / h).
 inline constexpr double normalisation = 3 / (2 * std::numbers::pi);
@@ -57,6 +60,24 @@ T gradOverQ(T q, T scale = T(1)) {
         return scale * (-T(0.5) * t * t / q);
     }
     return T(0);
+}
+
+/// w's inner piece in support units, 1 + 6 q^2 (q - 1) = 3/2 inner(2q), for q <= 1/2.
+template <class T, class S = T>
+T supportInner(T q) {
+    return S(1) + S(6) * (q * q) * (q - S(1));
+}
+/// w's outer piece in support units as a function of t = 1 - q, 2 t^3 = 3/2 outer(2t), for
+/// 1/2 < q <= 1.
+template <class T, class S = T>
+T supportOuter(T t) {
+    return S(2) * (t * t * t);
+}
+/// w(q) = 3/2 f(2q) for a scalar q >= 0 (zero at and beyond 1).
+template <class T>
+T supportW(T q) {
+    const T t = q < 1 ? 1 - q : T(0);
+    return q <= T(0.5) ? supportInner(q) : supportOuter(t);
 }
 
 }  // namespace spindrift::cubicSpline

@@ -13,19 +13,18 @@ namespace spindrift::surface {
 /// not the other, so they agree to a few ulps, not bit for bit: lattice values that must
 /// agree bit for bit all go through the same SIMD code.
 ///
-/// cubicSpline: core/CubicSpline.h's f (the solver's kernel too) in support units,
-/// W(r) = 8 / (pi h^3) w(r / h) with w(q) = 3/2 f(2q) (w(0) = 1, w(1/2) = 1/4, w(1) = 0); the
-/// SIMD form evaluates both pieces and selects one per lane.
+/// cubicSpline: core/CubicSpline.h's function in support units (the solver's kernel in its
+/// own), W(r) = 8 / (pi h^3) w(r / h) with w(0) = 1, w(1/2) = 1/4, w(1) = 0; the SIMD form
+/// evaluates both pieces and selects one per lane.
 struct CubicSplineShape {
     /// 8 / pi: W(r) = normalisation / h^3 * w(r / h).
     static constexpr double normalisation = 8 / std::numbers::pi;
 
-    static float w(float q) { return 1.5f * cubicSpline::f(2.0f * q); }
+    static float w(float q) { return cubicSpline::supportW(q); }
     static SimdF w(SimdF q) {
-        const SimdF q2 = 2.0f * q;
-        const SimdF in = cubicSpline::inner<SimdF, float>(q2);
-        const SimdF out = cubicSpline::outer<SimdF, float>(simdMax(2.0f - q2, SimdF{}));
-        return 1.5f * simdSelect(q2 < 1.0f, in, out);
+        const SimdF t = simdMax(1.0f - q, SimdF{});
+        return simdSelect(q <= 0.5f, cubicSpline::supportInner<SimdF, float>(q),
+                          cubicSpline::supportOuter<SimdF, float>(t));
     }
 };
 
