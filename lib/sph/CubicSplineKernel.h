@@ -11,8 +11,7 @@ namespace spindrift::sph {
 /// `radius` = 4 x particle radius = 2 x spacing), so q runs to 2 here where the other
 /// shapes' q runs to 1.
 struct CubicSplineShape {
-    static constexpr KernelShapeConstants constants{"cubicSpline", 2, cubicSpline::normalisation,
-                                                    1};
+    static constexpr KernelShapeConstants constants{"cubicSpline", 2, 3, 2, 1};
 
     static Real w(Real q, Real scale) { return cubicSpline::f(q, scale); }
     static Real gradOverQ(Real q, Real scale) { return cubicSpline::gradOverQ(q, scale); }

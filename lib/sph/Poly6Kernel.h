@@ -16,7 +16,7 @@ namespace spindrift::sph {
 /// float.
 struct Poly6Shape {
     /// gradScale from d/dq (1 - q^2)^3 = -6 q (1 - q^2)^2.
-    static constexpr KernelShapeConstants constants{"poly6", 1, 315 / (64 * std::numbers::pi), -6};
+    static constexpr KernelShapeConstants constants{"poly6", 1, 315, 64, -6};
 
     static Real w(Real q, Real scale) {
         if (q >= 1) {

@@ -2,6 +2,8 @@
 
 #include "core/Types.h"
 
+#include <numbers>
+
 namespace spindrift::sph {
 
 /// The numbers that make a kernel shape: its keyword, where q ends, and the normalisations
@@ -9,7 +11,10 @@ namespace spindrift::sph {
 struct KernelShapeConstants {
     const char* typeName;
     double qSupport;
-    double sigma;
+    /// sigma = sigmaNumerator / (sigmaPiMultiple pi), formed in Real at run time as the
+    /// kernels always did, so that the normalisations round as before.
+    double sigmaNumerator;
+    double sigmaPiMultiple;
     double gradScale;
 };
 
@@ -18,8 +23,8 @@ struct KernelShapeConstants {
 /// L = H / qSupport (H for most shapes, h for the cubic spline, as the papers write them),
 /// and scales the shape's dimensionless polynomials by normalisations computed once:
 ///
-///     W(r) = sigma / L^3 * Shape::w(q),
-///     (dW/dr) / r = gradScale * sigma / L^5 * Shape::gradOverQ(q),
+///     W(r) = Shape::w(q, sigma / L^3),
+///     (dW/dr) / r = Shape::gradOverQ(q, gradScale * sigma / L^5),
 ///
 /// both zero for q >= qSupport. A Shape provides `constants` (KernelShapeConstants),
 /// `w(q, scale)` = scale w(q) and `gradOverQ(q, scale)` = scale (dw/dq) / q / gradScale, each
@@ -37,8 +42,10 @@ public:
     /// `support`: H in m, > 0.
     explicit RadialKernel(Real support)
         : support_(support)
-        , invL_(Real(Shape::constants.qSupport) / support)
-        , sigma_(Real(Shape::constants.sigma) * invL_ * invL_ * invL_)
+        , invL_(Real(1) / (support / Real(Shape::constants.qSupport)))
+        , sigma_(Real(Shape::constants.sigmaNumerator) /
+                 (Real(Shape::constants.sigmaPiMultiple) * std::numbers::pi_v<Real>)*invL_ * invL_ *
+                 invL_)
         , gradSigma_(Real(Shape::constants.gradScale) * sigma_ * invL_ * invL_) {}
 
     Real support() const { return support_; }

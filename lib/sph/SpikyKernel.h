@@ -16,7 +16,7 @@ namespace spindrift::sph {
 /// at r = 0; it is defined there as 0 (the value that keeps it odd).
 struct SpikyShape {
     /// gradScale from dw/dq = -3 (1 - q)^2.
-    static constexpr KernelShapeConstants constants{"spiky", 1, 15 / std::numbers::pi, -3};
+    static constexpr KernelShapeConstants constants{"spiky", 1, 15, 1, -3};
 
     static Real w(Real q, Real scale) {
         if (q >= 1) {

@@ -15,8 +15,7 @@ namespace spindrift::sph {
 /// prefer them at large neighbour counts.
 struct WendlandC2Shape {
     /// gradScale from d/dq [(1-q)^4 (1+4q)] = -20 q (1-q)^3.
-    static constexpr KernelShapeConstants constants{"wendlandC2", 1, 21 / (2 * std::numbers::pi),
-                                                    -20};
+    static constexpr KernelShapeConstants constants{"wendlandC2", 1, 21, 2, -20};
 
     static Real w(Real q, Real scale) {
         if (q >= 1) {

@@ -12,8 +12,7 @@ namespace spindrift::sph {
 ///     W(r) = 495 / (32 pi H^3) * (1 - q)^6 (1 + 6q + 35/3 q^2)    for q = r / H < 1.
 struct WendlandC4Shape {
     /// gradScale from d/dq [(1-q)^6 (1 + 6q + 35/3 q^2)] = -56/3 q (1-q)^5 (1 + 5q).
-    static constexpr KernelShapeConstants constants{"wendlandC4", 1, 495 / (32 * std::numbers::pi),
-                                                    -56.0 / 3};
+    static constexpr KernelShapeConstants constants{"wendlandC4", 1, 495, 32, -56.0 / 3};
 
     static Real w(Real q, Real scale) {
         if (q >= 1) {
