@@ -65,7 +65,7 @@ struct SampleResult {
 /// | kernelSupport     | support of the boundary volume sum (m)                    | 2 s |
 /// | boundaryLayers    | layers of boundary particles                              | max(1, ceil((support - gap)/s)) |
 /// | meshVoxelSize     | voxel of mesh distance grids (m)                          | s / 2 |
-/// | distanceVoxelSize | voxel of the written boundary distance grids (m)          | s |
+/// | distanceVoxelSize | voxel of the boundary distance grids (m; halved for a thinner body) | s |
 /// | domain            | { min (..); max (..); } : nothing is sampled outside      | required |
 /// | fluid             | { <region> { <shape>; phase; U; velocityField; ocean; } } | required |
 /// | boundaries        | { <name> { <shape>; layers; motion { ... } } }            | none |
