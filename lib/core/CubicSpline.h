@@ -21,8 +21,12 @@ namespace spindrift::cubicSpline {
 /// forms agree. Unit integral. The pieces are templates over the number type T and its scalar S, so
 /// that a SIMD type uses them as they are.
 
-/// 3 / (2 pi): W(r) = normalisation / h^3 * f(r / h).
-inline constexpr double normalisation = 3 / (2 * std::numbers::pi);
+/// 3 / (2 pi): W(r) = normalisation / h^3 * f(r / h), as numerator and multiple of pi (the
+/// solver forms the quotient in its own precision).
+inline constexpr double normalisationNumerator = 3;
+inline constexpr double normalisationPiMultiple = 2;
+inline constexpr double normalisation =
+    normalisationNumerator / (normalisationPiMultiple * std::numbers::pi);
 
 /// The inner piece, for q < 1.
 template <class T, class S = T>

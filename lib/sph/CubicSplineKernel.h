@@ -11,7 +11,9 @@ namespace spindrift::sph {
 /// `radius` = 4 x particle radius = 2 x spacing), so q runs to 2 here where the other
 /// shapes' q runs to 1.
 struct CubicSplineShape {
-    static constexpr KernelShapeConstants constants{"cubicSpline", 2, 3, 2, 1};
+    static constexpr KernelShapeConstants constants{"cubicSpline", 2,
+                                                    cubicSpline::normalisationNumerator,
+                                                    cubicSpline::normalisationPiMultiple, 1};
 
     static Real w(Real q, Real scale) { return cubicSpline::f(q, scale); }
     static Real gradOverQ(Real q, Real scale) { return cubicSpline::gradOverQ(q, scale); }

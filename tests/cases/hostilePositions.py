@@ -94,8 +94,12 @@ def main():
                     message = path + ": particle 7: position component y = "
                     check(p.returncode == 1 and message in p.stderr, what,
                           "status %d, stderr: %s" % (p.returncode, p.stderr[-600:]))
-                    check(p.stderr.count("\n") <= 3, argv[0] + " says it in one line (" +
-                          label + ", " + form + ")", p.stderr[-600:])
+                    # stderr also carries progress lines ("sphSurface: 100% ..."); the
+                    # refusal is one error line, the last one.
+                    errors = [l for l in p.stderr.splitlines() if ": error: " in l]
+                    check(len(errors) == 1 and p.stderr.rstrip().endswith(errors[0]),
+                          argv[0] + " says it in one error line (" + label + ", " + form + ")",
+                          p.stderr[-600:])
     print("%d passed, %d failed" % (passes, len(failures)))
     return 1 if failures else 0
 

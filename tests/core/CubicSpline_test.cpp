@@ -36,6 +36,9 @@ TEST(CubicSpline, BothNormalisationsIntegrateToOne) {
         survey += 4 * std::numbers::pi * qh * qh * cubicSpline::normalisation * cubicSpline::f(qh) *
                   2 / steps;
     }
+    // Midpoint rule on 20,000 steps: O(step^2) = 1e-9 where smooth, the kinks at the joins
+    // (second derivative jumps) add as much; 1e-6 is far above both and far below a wrong
+    // factor.
     EXPECT_NEAR(survey, 1.0, 1e-6);
     EXPECT_NEAR(support, 1.0, 1e-6);
 }
@@ -45,6 +48,8 @@ TEST(CubicSpline, GradientIsTheDerivative) {
     for (double q : {0.1, 0.4, 0.9, 1.2, 1.5, 1.9}) {
         const double d = 1e-5;
         const double slope = (cubicSpline::f(q + d) - cubicSpline::f(q - d)) / (2 * d);
+        // Central difference with d = 1e-5: truncation d^2 max|f'''| / 6 < 1e-10, double
+        // rounding 1e-16 / d = 1e-11.
         EXPECT_NEAR(cubicSpline::gradOverQ(q) * q, slope, 1e-8) << "q = " << q;
     }
 }
