@@ -1,5 +1,6 @@
 #include "core/AtomicDirectory.h"
 
+#include "core/Durability.h"
 #include "core/Error.h"
 
 #include <atomic>
@@ -19,6 +20,10 @@ namespace {
 
 std::atomic<unsigned> counter{0};
 
+fs::path parentOf(const fs::path& p) {
+    return p.parent_path().empty() ? fs::path(".") : p.parent_path();
+}
+
 std::string temporaryName(const fs::path& target, const char* tag) {
     std::string name = ".";
     name += target.filename().string();
@@ -36,7 +41,7 @@ std::string temporaryName(const fs::path& target, const char* tag) {
 // only remove temporaries of pids that are not running here; that is why the name says
 // whose it is.
 void removeStale(const fs::path& target) {
-    const fs::path parent = target.parent_path().empty() ? fs::path(".") : target.parent_path();
+    const fs::path parent = parentOf(target);
     std::string prefix = ".";
     prefix += target.filename().string();
     prefix += '.';
@@ -80,7 +85,7 @@ AtomicDirectory::AtomicDirectory(fs::path target) : target_(std::move(target)) {
         }
     }
     removeStale(target_);
-    temporary_ = (parent.empty() ? fs::path(".") : parent) / temporaryName(target_, "tmp");
+    temporary_ = parentOf(target_) / temporaryName(target_, "tmp");
     if (!fs::create_directory(temporary_, ec) || ec) {
         throw Error(temporary_.string() +
                     ": cannot create directory: " + (ec ? ec.message() : "it already exists"));
@@ -101,13 +106,22 @@ AtomicDirectory::~AtomicDirectory() {
     }
 }
 
+void AtomicDirectory::flushToDisk() {
+    if (!flushed_) {
+        syncTree(temporary_);
+        flushed_ = true;
+    }
+}
+
 bool AtomicDirectory::commitIfAbsent() {
     if (committed_) {
         return true;
     }
+    flushToDisk();
     // RENAME_NOREPLACE fails with EEXIST instead of clobbering a target made meanwhile.
     if (renameat2(AT_FDCWD, temporary_.c_str(), AT_FDCWD, target_.c_str(), RENAME_NOREPLACE) == 0) {
         committed_ = true;
+        syncPath(parentOf(target_));
         return true;
     }
     if (errno == EEXIST) {
@@ -128,6 +142,7 @@ bool AtomicDirectory::commitIfAbsent() {
                     ": cannot rename the written folder into place: " + errnoText());
     }
     committed_ = true;
+    syncPath(parentOf(target_));
     return true;
 }
 
@@ -139,6 +154,7 @@ void AtomicDirectory::commit() {
     // the temporary's name.
     if (renameat2(AT_FDCWD, temporary_.c_str(), AT_FDCWD, target_.c_str(), RENAME_EXCHANGE) == 0) {
         committed_ = true;
+        syncPath(parentOf(target_));
         std::error_code ignored;
         fs::remove_all(temporary_, ignored);
         return;
@@ -154,6 +170,7 @@ void AtomicDirectory::commit() {
         throw Error(target_.string() + ": cannot replace the folder: " + errnoText());
     }
     committed_ = true;
+    syncPath(parentOf(target_));
     std::error_code ignored;
     fs::remove_all(old, ignored);
 }

@@ -14,6 +14,10 @@ namespace spindrift {
 /// AtomicDirectory for the same target removes temporaries left by processes of this host
 /// that no longer run. Destroying an uncommitted AtomicDirectory removes its temporary.
 ///
+/// commit() is durable (core/Durability.h): every file and folder of the temporary is
+/// fsynced before the rename and the parent folder after it, so that after a power loss the
+/// target holds what was written, or the old contents, or is absent; never an empty folder.
+///
 /// ```cpp
 /// AtomicDirectory dir(caseDir / "0.04");
 /// writeField(dir.path() / "fluid" / "U", u);   // write anything under dir.path()
@@ -47,9 +51,13 @@ public:
     static bool isTemporaryName(const std::string& name);
 
 private:
+    // fsyncs the temporary's tree, once, before the first rename is tried.
+    void flushToDisk();
+
     std::filesystem::path target_;
     std::filesystem::path temporary_;
     bool committed_ = false;
+    bool flushed_ = false;
 };
 
 /// Removes `dir` so that no half-removed folder is ever visible under its name: renamed

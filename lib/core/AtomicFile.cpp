@@ -1,5 +1,6 @@
 #include "core/AtomicFile.h"
 
+#include "core/Durability.h"
 #include "core/Error.h"
 
 #include <atomic>
@@ -49,11 +50,13 @@ void AtomicFile::commit() {
         throw Error(target_.string() + ": cannot write: nothing was written to " +
                     temporary_.filename().string());
     }
+    syncPath(temporary_);  // the bytes reach the disk before the name does
     fs::rename(temporary_, target_, ec);
     if (ec) {
         throw Error(target_.string() + ": cannot rename into place: " + ec.message());
     }
     committed_ = true;
+    syncPath(target_.parent_path().empty() ? fs::path(".") : target_.parent_path());
 }
 
 void writeFileAtomically(const fs::path& file, std::string_view content) {

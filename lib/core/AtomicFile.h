@@ -35,8 +35,9 @@ public:
     const std::filesystem::path& path() const { return temporary_; }
     const std::filesystem::path& target() const { return target_; }
 
-    /// Renames the temporary over the target. Throws Error naming the target when the
-    /// temporary was not written or cannot be renamed.
+    /// Renames the temporary over the target, durably (core/Durability.h: the file is
+    /// fsynced before the rename, its folder after). Throws Error naming the target when
+    /// the temporary was not written or cannot be flushed or renamed.
     void commit();
 
 private:
