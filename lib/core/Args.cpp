@@ -1,5 +1,6 @@
 #include "core/Args.h"
 
+#include "core/AtomicDirectory.h"
 #include "core/EditDistance.h"
 #include "core/Parallel.h"
 
@@ -274,7 +275,8 @@ std::filesystem::path Args::dictPath(std::string_view relative) const {
 
 void reportError(std::string_view application, std::string_view message) {
     std::cout.flush();
-    std::cerr << application << ": error: " << message << std::endl;
+    // A write that failed names the file it was writing, not the staging folder of it.
+    std::cerr << application << ": error: " << AtomicDirectory::spellTargets(message) << std::endl;
 }
 
 }  // namespace spindrift

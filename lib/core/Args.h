@@ -153,7 +153,8 @@ private:
 };
 
 /// Writes `<application>: error: <message>` to stderr (after flushing stdout, so that the
-/// error lands after the log lines before it).
+/// error lands after the log lines before it), staging names spelt as their targets
+/// (AtomicDirectory::spellTargets).
 void reportError(std::string_view application, std::string_view message);
 
 /// Runs an application: parses `args` (printing the help and returning 0 for `-help`),

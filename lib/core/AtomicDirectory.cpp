@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <cstring>
 #include <fcntl.h>
+#include <regex>
 #include <signal.h>
 #include <string>
 #include <unistd.h>
@@ -173,6 +174,12 @@ void AtomicDirectory::commit() {
     syncPath(parentOf(target_));
     std::error_code ignored;
     fs::remove_all(old, ignored);
+}
+
+std::string AtomicDirectory::spellTargets(std::string_view text) {
+    // A path component `.NAME.tmp-PID-N` (after the start, a '/', a space or a quote).
+    static const std::regex staged(R"((^|[/\s'"(])\.([^/\s'"]+?)\.tmp-[0-9]+-[0-9]+)");
+    return std::regex_replace(std::string(text), staged, "$1$2");
 }
 
 bool AtomicDirectory::isTemporaryName(const std::string& name) {

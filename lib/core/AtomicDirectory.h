@@ -1,6 +1,8 @@
 #pragma once
 
 #include <filesystem>
+#include <string>
+#include <string_view>
 
 namespace spindrift {
 
@@ -49,6 +51,11 @@ public:
 
     /// Whether `name` is a temporary of this class (a hidden `.x.tmp-...` name).
     static bool isTemporaryName(const std::string& name);
+
+    /// `text` (an error message, a path) with every staging name spelt as what it stands
+    /// for: `case/.0.04.tmp-812-0/fluid/U` reads `case/0.04/fluid/U`, and AtomicFile's
+    /// `.surface.ply.tmp-812-3` reads `surface.ply`. Users never see staging names.
+    static std::string spellTargets(std::string_view text);
 
 private:
     // fsyncs the temporary's tree, once, before the first rename is tried.

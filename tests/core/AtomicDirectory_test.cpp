@@ -131,5 +131,19 @@ TEST(AtomicDirectory, RemoveDirectoryAtomically) {
     EXPECT_FALSE(removeDirectoryAtomically(dir / "0.2"));
 }
 
+TEST(AtomicDirectory, SpellTargetsHidesStagingNames) {
+    const std::string pid = std::to_string(getpid());
+    EXPECT_EQ(AtomicDirectory::spellTargets("case/.0.04.tmp-" + pid +
+                                            "-0/fluid/U: writing failed (disk full?)"),
+              "case/0.04/fluid/U: writing failed (disk full?)");
+    EXPECT_EQ(AtomicDirectory::spellTargets(".0.04.tmp-1-2/fluid/U"), "0.04/fluid/U");
+    EXPECT_EQ(AtomicDirectory::spellTargets("c/0.1/.surface.tmp-9-1/.surface.ply.tmp-9-2: x"),
+              "c/0.1/surface/surface.ply: x");
+    EXPECT_EQ(AtomicDirectory::spellTargets("'/c/.0.1.tmp-3-4' x"), "'/c/0.1' x");
+    // Names that are no staging names stay as they are, the removal's hidden .old- too.
+    EXPECT_EQ(AtomicDirectory::spellTargets("c/.0.1.old-3-4 c/a.tmp-3-4 c/.x.tmp-y"),
+              "c/.0.1.old-3-4 c/a.tmp-3-4 c/.x.tmp-y");
+}
+
 }  // namespace
 }  // namespace spindrift
