@@ -153,9 +153,9 @@ SampleScene::SampleScene(const Dictionary& d,
         "jitter", 0.0, [](double j) { return j >= 0 && j < 0.5; },
         "a fraction of the spacing in [0, 0.5)");
     seed_ = static_cast<std::uint64_t>(d.getOrDefault<long>("seed", 1));
-    // Half a spacing: a region touching a wall keeps its first layer of cell centres.
     gap_ = d.getCheckOrDefault<double>(
-        "gap", 0.5 * s, [](double g) { return g >= 0 && std::isfinite(g); }, "a length >= 0 (m)");
+        "gap", wallClearance(s), [](double g) { return g >= 0 && std::isfinite(g); },
+        "a length >= 0 (m)");
     support_ = d.getCheckOrDefault<double>("kernelSupport", 2 * s, positiveFinite,
                                            "a positive length (m)");
     const int defaultLayers =
@@ -261,16 +261,6 @@ SampleScene::~SampleScene() = default;
 SampleResult SampleScene::sample(Log& log) const {
     SampleResult out;
     const double s = lattice_.spacing();
-    {
-        auto timer = log.timer("fluid");
-        FluidSamplingOptions o;
-        o.lattice = lattice_;
-        o.jitter = jitter_;
-        o.seed = seed_;
-        o.domain = domain_;
-        o.anchorPerRegion = !sharedLattice_;
-        out.fluid = sampleFluid(regions_, o);
-    }
     std::vector<Vec3d> allBoundary;
     std::vector<const Shape*> solids;
     {
@@ -346,10 +336,32 @@ SampleResult SampleScene::sample(Log& log) const {
             out.boundaries.push_back(std::move(sb));
         }
     }
+    // Resting: one spacing above a flat wall, offset by up to half a spacing along it.
+    const WallClearanceTest walls(allBoundary, solids, gap_, 1.3 * s);
+    {
+        auto timer = log.timer("fluid");
+        FluidSamplingOptions o;
+        o.lattice = lattice_;
+        o.jitter = jitter_;
+        o.seed = seed_;
+        o.domain = domain_;
+        o.anchorPerRegion = !sharedLattice_;
+        o.wallFit = [&walls](const Vec3d& p) { return walls.fit(p); };
+        out.fluid = sampleFluid(regions_, o);
+    }
     const std::size_t sampled = out.fluid.size();
-    out.removedNearBoundaries = removeNearBoundaries(out.fluid, allBoundary, solids, gap_);
+    out.removedNearBoundaries = removeNearBoundaries(out.fluid, walls);
     log.info("fluid: ", sampled, " lattice points inside the regions, ", out.removedNearBoundaries,
              " removed closer than gap ", gap_, " m to a boundary particle or inside a wall");
+    if (gap_ < wallClearance(s)) {
+        const std::size_t crowded = countCloserThan(out.fluid, allBoundary, wallClearance(s));
+        if (crowded > 0) {
+            log.warning("fluid: ", crowded, " particles start closer than ", wallClearance(s),
+                        " m (0.9 spacing) to a wall particle, allowed by gap ", gap_,
+                        " m: they start over-dense and the pressure solver may blow up on the "
+                        "first steps (leave gap out for the default)");
+        }
+    }
 
     std::vector<std::size_t> perRegion(regions_.size(), 0);
     std::vector<std::size_t> perPhase(phases_.size(), 0);

@@ -61,7 +61,7 @@ struct SampleResult {
 /// | latticeOrigin     | a point of one lattice shared by all regions (m)          | per region: box min + s/2 |
 /// | jitter            | random displacement / s, in [0, 0.5)                      | 0 |
 /// | seed              | jitter and Poisson disk seed                              | 1 |
-/// | gap               | no fluid particle closer than this to a boundary particle | s / 2 |
+/// | gap               | no fluid particle closer than this to a boundary particle | 0.9 s (wallClearance) |
 /// | kernelSupport     | support of the boundary volume sum (m)                    | 2 s |
 /// | boundaryLayers    | layers of boundary particles                              | max(1, ceil((support - gap)/s)) |
 /// | meshVoxelSize     | voxel of mesh distance grids (m)                          | s / 2 |

@@ -143,3 +143,13 @@ if(SPINDRIFT_PYTHON3)
                                       --check ${CMAKE_SOURCE_DIR})
   set_tests_properties(referenceDocs PROPERTIES TIMEOUT 30)
 endif()
+
+# A tank filled to its walls (box, cylinder, sphere, mesh) under each pressure solver: the
+# default gap and lattice phase give a quiet start, with no leak and no blow-up; a smaller
+# gap that crowds the walls is a warning.
+if(TARGET sphSample AND TARGET sphSolve AND SPINDRIFT_PYTHON3)
+  add_test(NAME filledTank
+           COMMAND ${SPINDRIFT_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/filledTank.py
+                   ${CMAKE_BINARY_DIR}/bin ${CMAKE_SOURCE_DIR})
+  set_tests_properties(filledTank PROPERTIES TIMEOUT 180)
+endif()
