@@ -229,6 +229,11 @@ void Simulation::readCase(const models::FluidModelRegistry* models) {
     timeStep_ = ts ? TimeStepControl(*ts, control_.settings().deltaT)
                    : TimeStepControl(Dictionary(), control_.settings().deltaT);
     speedLimit_ = blowUpSpeed(*system_, solution, spacing, g);
+    // A few particles slip through a corner or a thin wall in a violent run and stay there;
+    // a twentieth of the fluid behind the walls is no longer fluid in its tank.
+    leakLimit_ = solution.getCheckOrDefault<double>(
+        "maxLeakedFraction", 0.05, [](double f) { return f >= 0 && f <= 1; },
+        "a fraction in [0, 1]");
 
     schemes.reportUnused();
     solution.reportUnused();
@@ -404,6 +409,17 @@ int Simulation::run() {
         st.neighbourSearchTime = ps.neighbourSearchTime;
         st.pressureTime = ps.pressureTime;
         st.leaked = s.countLeaks();
+        if (static_cast<double>(st.leaked) > leakLimit_ * static_cast<double>(s.size())) {
+            throw Error("step " + std::to_string(control_.index()) +
+                        " (t = " + format("%.6g", control_.value()) +
+                        " s): " + std::to_string(st.leaked) + " of " + std::to_string(s.size()) +
+                        " fluid particles are behind a wall, more than sphSolution "
+                        "maxLeakedFraction " +
+                        format("%.3g", leakLimit_) +
+                        "; the run has blown up (walls too thin for the speeds: more "
+                        "boundaryLayers in sampleDict, or a smaller time step). Nothing was "
+                        "written for this step; the last written time is intact.");
+        }
         checkTimer.stop();
         st.maxSpeed = maxSpeed;
         st.wallTime = secondsSince(stepStart);

@@ -26,7 +26,8 @@ namespace spindrift::solvers {
 /// Per step: re-read controlDict if it changed (runTimeModifiable), choose dt (CFL,
 /// solver and write-time bounds), place moving walls, step, check for blow-ups (a NaN or a
 /// particle faster than `maxSpeed` stops the run with the particle and step named; nothing
-/// is written, so the last written time stays intact) and leaks, log one line, append to
+/// is written, so the last written time stays intact) and leaks (more than
+/// `maxLeakedFraction` of the fluid behind the walls is a blow-up too), log one line, append to
 /// `postProcessing/sphSolve/<startTime>/solverInfo.dat`, write when due.
 ///
 /// A written time folder holds `fluid/` (positions, U, rho, p, id, phase and every other
@@ -43,6 +44,7 @@ namespace spindrift::solvers {
 /// | pressureSolver | the solver and its settings (`type SESPH; ...`)     | required |
 /// | timeStep       | TimeStepControl's dictionary                        | cfl defaults |
 /// | maxSpeed       | blow-up limit, m/s (L: the size of the case)        | 20 sqrt(2 g L) |
+/// | maxLeakedFraction | blow-up limit of the fluid behind walls, in [0, 1] | 0.05 |
 class Simulation {
 public:
     /// Reads the case. `log` receives the set-up report and the per-step lines. `models`:
@@ -96,6 +98,7 @@ private:
     std::string startName_;
     double proposedDeltaT_ = 0;  ///< the step before write-time adjustment (restart state)
     double speedLimit_ = 0;
+    double leakLimit_ = 0.05;
     std::string limitedBy_;
 };
 

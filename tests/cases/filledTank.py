@@ -8,7 +8,8 @@ filled to a level with a region that touches the walls and the floor, and each o
 pressure solvers runs it 0.3 s at the tutorials' spacing-to-support ratio and viscosity.
 Water at rest in a tank is the reference (hydrostatic rest state): nothing may leak, the
 run must not blow up, and the fluid must stay nearly at rest. Then a dam break whose column
-touches three walls must run without a leak. A smaller explicit gap that leaves particles
+touches three walls must run without a leak, and a jet through a thin wall must stop as a
+blow-up once 5% of the fluid is behind it. A smaller explicit gap that leaves particles
 crowding a wall must be a warning naming their count.
 
 Usage: filledTank.py BINDIR SOURCEDIR
@@ -61,16 +62,16 @@ def cube_stl(lo, hi):
     return "\n".join(lines) + "\n"
 
 
-def sample_dict(tank, fluid, gap=None):
+def sample_dict(tank, fluid, gap=None, velocity="0 0 0", layers=2):
     return """FoamFile { version 2.0; format ascii; class dictionary; object sampleDict; }
 particleSpacing %g;
 lattice cubic;
 kernelSupport %g;
 %s
 domain { min (-0.1 -0.1 -0.1); max (0.7 0.7 0.7); }
-fluid { water { %s phase water; U (0 0 0); } }
-boundaries { tank { %s inverted true; } }
-""" % (SPACING, 2 * SPACING, "" if gap is None else "gap %g;" % gap, fluid, tank)
+fluid { water { %s phase water; U (%s); } }
+boundaries { tank { %s inverted true; layers %d; } }
+""" % (SPACING, 2 * SPACING, "" if gap is None else "gap %g;" % gap, fluid, velocity, tank, layers)
 
 
 def filled_region(tank):
@@ -78,13 +79,13 @@ def filled_region(tank):
     return "type intersection; shapes { a { %s } b { %s } }" % (tank, LEVEL)
 
 
-def make_case(root, source, tank, fluid, solver, end_time, gap=None):
+def make_case(root, source, tank, fluid, solver, end_time, **sampling):
     shutil.copytree(os.path.join(source, "tutorials", "damBreak"), root)
     os.makedirs(os.path.join(root, "constant", "geometry"), exist_ok=True)
     with open(os.path.join(root, "constant", "geometry", "tank.stl"), "w") as f:
         f.write(cube_stl(0.0, 0.6))
     with open(os.path.join(root, "system", "sampleDict"), "w") as f:
-        f.write(sample_dict(tank, fluid, gap))
+        f.write(sample_dict(tank, fluid, **sampling))
     path = os.path.join(root, "system", "controlDict")
     with open(path) as f:
         control = f.read()
@@ -180,6 +181,20 @@ def main():
             check(p.returncode == 0, what + ": runs to the end", p.stderr[-2000:])
             check(leaked == 0, what + ": nothing leaks (%d leaked)" % leaked)
             check(peak < 6.0, what + ": peak speed %.3g m/s < 6" % peak, p.stdout[-1500:])
+
+        # Water fired at 60 m/s into a wall one particle thick goes through it: past
+        # maxLeakedFraction (5% of the fluid behind the walls) that is a blow-up, one error
+        # line, and the step is not written.
+        root = os.path.join(work, "leak")
+        make_case(root, source, BOX, column, "SESPH", 0.1, velocity="-60 0 0", layers=1)
+        s = run(bindir, "sphSample", root)
+        p = run(bindir, "sphSolve", root)
+        errors = [line for line in p.stderr.splitlines() if "error" in line]
+        m = re.search(r"error: step \d+ \(t = [^)]*\): (\d+) of (\d+) fluid particles are "
+                      r"behind a wall, more than sphSolution maxLeakedFraction 0.05", p.stderr)
+        check(p.returncode == 1 and len(errors) == 1 and m is not None
+              and int(m.group(1)) > 0.05 * int(m.group(2)),
+              "a jet through a thin wall: the leak is a blow-up, one error line", p.stderr[-2000:])
 
         # An explicit gap of half a spacing keeps the crowded layer: sphSample says so.
         root = os.path.join(work, "crowded")
