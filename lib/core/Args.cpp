@@ -3,6 +3,7 @@
 #include "core/AtomicDirectory.h"
 #include "core/EditDistance.h"
 #include "core/Parallel.h"
+#include "core/PrintableText.h"
 
 #include <algorithm>
 #include <cctype>
@@ -276,7 +277,9 @@ std::filesystem::path Args::dictPath(std::string_view relative) const {
 void reportError(std::string_view application, std::string_view message) {
     std::cout.flush();
     // A write that failed names the file it was writing, not the staging folder of it.
-    std::cerr << application << ": error: " << AtomicDirectory::spellTargets(message) << std::endl;
+    std::cerr << printable(std::string(application) +
+                           ": error: " + AtomicDirectory::spellTargets(message))
+              << std::endl;
 }
 
 }  // namespace spindrift

@@ -3,6 +3,7 @@
 #include "BuildInfo.h"
 #include "core/Args.h"
 #include "core/Parallel.h"
+#include "core/PrintableText.h"
 #include "core/Types.h"
 
 #include <cstdio>
@@ -58,7 +59,7 @@ Log::Log(const Args& args)
       << "Host    : " << hostName() << "\n"
       << "PID     : " << getpid() << "\n"
       << "Threads : " << threadCount() << "\n";
-    *out_ << s.str() << std::endl;
+    *out_ << printable(s.str()) << std::endl;
 }
 
 Log::Log(std::string application, std::ostream& out, std::ostream& err)
@@ -79,7 +80,7 @@ std::string Log::versionLine(std::string_view application) {
 
 void Log::line(std::ostream& os, const std::string& text) {
     std::lock_guard lock(mutex_);
-    os << text << '\n';
+    os << printable(text) << '\n';
     os.flush();
 }
 

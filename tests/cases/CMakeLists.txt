@@ -115,6 +115,15 @@ if(TARGET sphSample AND TARGET sphSolve AND TARGET sphSurface AND TARGET sphFoam
   set_tests_properties(hostilePositions PROPERTIES TIMEOUT 120)
 endif()
 
+# Control bytes and bytes that are not UTF-8 in a dictionary key reach no terminal raw: each
+# application's one error line spells them as \xNN (issue 16).
+if(SPINDRIFT_PYTHON3)
+  add_test(NAME hostileBytes
+           COMMAND ${SPINDRIFT_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/hostileBytes.py
+                   ${CMAKE_BINARY_DIR}/bin ${CMAKE_SOURCE_DIR})
+  set_tests_properties(hostileBytes PROPERTIES TIMEOUT 120)
+endif()
+
 # The damBreak tutorial's Allrun (make demo) cut to 0.16 s in a copy, sample to rendered
 # PNGs and VTK/, and every .pvd series it writes opened with ParaView's PVDReader: every
 # point and array at every time against the case's field files and meshes (issue 14: the
