@@ -2,6 +2,7 @@
 // Akinci, Akinci and Teschner 2012), read from the fluid time folders sphSolve wrote.
 #include "core/Args.h"
 #include "core/Case.h"
+#include "core/CaseLock.h"
 #include "core/Log.h"
 #include "whitewater/WhitewaterSimulation.h"
 
@@ -16,6 +17,8 @@ int main(int argc, char* argv[]) {
     return runApplication(args, [&] {
         Log log(args);
         const Case run(args);
+        // One sphFoam per case: two would interleave whitewater of different histories.
+        const CaseLock lock(run.root(), "sphFoam", &log);
         whitewater::WhitewaterSimulation simulation(run, log, args);
         const whitewater::WhitewaterStats stats = simulation.run();
         const double rate = stats.advectSeconds > 0

@@ -1,9 +1,12 @@
 // sphSolve: advances the fluid particles of a case in time (lib/solvers/Simulation).
 #include "core/Args.h"
 #include "core/Case.h"
+#include "core/CaseLock.h"
 #include "core/Log.h"
 #include "models/FluidModel.h"
 #include "solvers/Simulation.h"
+
+#include <utility>
 
 int main(int argc, char* argv[]) {
     using namespace spindrift;
@@ -14,8 +17,10 @@ int main(int argc, char* argv[]) {
     args.noTimeOptions();
     return runApplication(args, [&] {
         Log log(args);
+        Case run(args);
+        const CaseLock lock(run.root(), "sphSolve", &log);  // one sphSolve per case
         solvers::Simulation::installSignalHandlers();
-        solvers::Simulation simulation(Case(args), log, &models::fluidModels());
+        solvers::Simulation simulation(std::move(run), log, &models::fluidModels());
         const int status = simulation.run();
         log.end();
         return status;
