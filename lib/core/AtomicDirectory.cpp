@@ -73,17 +73,19 @@ std::string errnoText() {
 
 }  // namespace
 
-AtomicDirectory::AtomicDirectory(fs::path target) : target_(std::move(target)) {
+AtomicDirectory::AtomicDirectory(fs::path target, Parent mode) : target_(std::move(target)) {
     if (target_.filename().empty()) {
         target_ = target_.parent_path();
     }
     std::error_code ec;
     const fs::path parent = target_.parent_path();
-    if (!parent.empty()) {
+    if (!parent.empty() && mode == Parent::create) {
         fs::create_directories(parent, ec);
         if (ec) {
             throw Error(parent.string() + ": cannot create directory: " + ec.message());
         }
+    } else if (!parent.empty() && !fs::is_directory(parent, ec)) {
+        throw Error(parent.string() + ": no such folder (removed meanwhile?)");
     }
     removeStale(target_);
     temporary_ = parentOf(target_) / temporaryName(target_, "tmp");
@@ -197,7 +199,15 @@ bool removeDirectoryAtomically(const fs::path& given) {
     if (std::rename(dir.c_str(), hidden.c_str()) != 0) {
         throw Error(dir.string() + ": cannot remove: " + errnoText());
     }
-    fs::remove_all(hidden, ec);
+    // A reader that resolved a path under `dir` just before the rename may still add an
+    // entry while remove_all walks the folder (ENOTEMPTY); a later pass finds it.
+    for (int pass = 0; pass < 5; ++pass) {
+        ec.clear();
+        fs::remove_all(hidden, ec);
+        if (!ec) {
+            break;
+        }
+    }
     if (ec) {
         throw Error(dir.string() + ": removed from view, but deleting " + hidden.string() +
                     " failed: " + ec.message());

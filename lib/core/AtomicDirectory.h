@@ -27,9 +27,13 @@ namespace spindrift {
 /// ```
 class AtomicDirectory {
 public:
-    /// Creates the temporary next to `target` (and `target`'s parent when missing).
-    /// Throws Error when it cannot.
-    explicit AtomicDirectory(std::filesystem::path target);
+    /// What to do when `target`'s parent folder is missing: make it (a new time folder
+    /// of a case), or fail (a set added to a time that another process may remove).
+    enum class Parent { create, mustExist };
+
+    /// Creates the temporary next to `target` (and `target`'s parent when missing and
+    /// `parent` is create). Throws Error when it cannot.
+    explicit AtomicDirectory(std::filesystem::path target, Parent parent = Parent::create);
     /// Removes the temporary unless committed.
     ~AtomicDirectory();
     AtomicDirectory(AtomicDirectory&& other) noexcept;
@@ -42,7 +46,8 @@ public:
     const std::filesystem::path& target() const { return target_; }
 
     /// Renames the temporary to the target, replacing an existing target. Throws Error on
-    /// failure (the temporary is then left for the destructor to remove).
+    /// failure (the temporary is then left for the destructor to remove); with
+    /// Parent::mustExist, that includes a parent folder removed since the constructor.
     void commit();
     /// As commit(), but fails (returning false, keeping the temporary) when the target
     /// already exists, rather than replacing it.
@@ -69,6 +74,8 @@ private:
 
 /// Removes `dir` so that no half-removed folder is ever visible under its name: renamed
 /// to a hidden temporary first, then deleted. Returns false when `dir` did not exist.
+/// A file that a reader adds to the hidden folder while it is deleted (a process that
+/// resolved its path just before the rename) is deleted in a second pass.
 bool removeDirectoryAtomically(const std::filesystem::path& dir);
 
 }  // namespace spindrift

@@ -1,5 +1,6 @@
 #include "core/AtomicFile.h"
 
+#include "core/AtomicDirectory.h"
 #include "core/Durability.h"
 #include "core/Error.h"
 
@@ -16,12 +17,34 @@ namespace spindrift {
 namespace fs = std::filesystem;
 
 namespace {
+
 std::atomic<unsigned> counter{0};
+
+// The missing folder of `parent` that is a staging folder of AtomicDirectory, if any. Only
+// AtomicDirectory makes those; one that is missing was removed with what it stood in (a time
+// that sphSolve's purgeWrite deleted under sphSurface), and making it again would bring
+// that time back holding this file alone.
+fs::path missingStagingFolder(const fs::path& parent) {
+    std::error_code ec;
+    for (fs::path p = parent; !p.empty() && !fs::exists(p, ec); p = p.parent_path()) {
+        if (AtomicDirectory::isTemporaryName(p.filename().string())) {
+            return p;
+        }
+        if (p == p.parent_path()) {
+            break;
+        }
+    }
+    return {};
+}
+
 }  // namespace
 
 AtomicFile::AtomicFile(fs::path target, Folder folder) : target_(std::move(target)) {
     const fs::path parent = target_.parent_path();
     if (folder == Folder::create && !parent.empty()) {
+        if (const fs::path gone = missingStagingFolder(parent); !gone.empty()) {
+            throw Error(gone.string() + ": no such folder (removed meanwhile?)");
+        }
         std::error_code ec;
         fs::create_directories(parent, ec);
         if (ec) {

@@ -22,6 +22,8 @@ class AtomicFile {
 public:
     /// What to do when `target`'s folder does not exist: exports (VTK/, frames) make it;
     /// a dictionary or a field written into a missing folder is a mistake to report.
+    /// create never makes a staging folder of AtomicDirectory again: one that is missing
+    /// was removed with its time (purgeWrite), and the write is an Error.
     enum class Folder { create, mustExist };
 
     /// Names the temporary next to `target`, creating `target`'s folder when asked to.

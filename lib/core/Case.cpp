@@ -19,7 +19,11 @@ TimeWriter::TimeWriter(fs::path timeDir,
     , options_(std::move(options))
     , existing_(existing) {
     std::error_code ec;
-    if (existing_ == Existing::replaceFolder || !fs::exists(timeDir_, ec)) {
+    const bool exists = fs::is_directory(timeDir_, ec);
+    if (existing_ == Existing::addSets && !exists) {
+        throw Error(timeDir_.string() + ": no such time folder (removed since it was listed?)");
+    }
+    if (existing_ == Existing::replaceFolder || !exists) {
         whole_.emplace(timeDir_);
     }
 }
@@ -42,7 +46,10 @@ fs::path TimeWriter::setPath(const std::string& set) {
                 throw Error((whole_->path() / set).string() + ": cannot create: " + ec.message());
             }
         } else {
-            sets_.emplace_back(set, AtomicDirectory(timeDir_ / set));
+            // The time existed when this writer began: never make it again, or a time
+            // removed meanwhile would come back holding this set alone.
+            sets_.emplace_back(set,
+                               AtomicDirectory(timeDir_ / set, AtomicDirectory::Parent::mustExist));
         }
     }
     if (whole_) {
@@ -90,7 +97,7 @@ void TimeWriter::commit() {
     } else if (whole_ && !whole_->commitIfAbsent()) {
         // Another process made this time meanwhile: swap our sets into it one by one.
         for (const std::string& set : staged_) {
-            AtomicDirectory target(timeDir_ / set);
+            AtomicDirectory target(timeDir_ / set, AtomicDirectory::Parent::mustExist);
             std::error_code ec;
             fs::remove(target.path(), ec);
             fs::rename(whole_->path() / set, target.path(), ec);
@@ -317,6 +324,23 @@ TimeWriter Case::writeTime(double t, TimeWriter::Existing existing) const {
     const ControlSettings c = control();
     const std::string name = c.timeName(t);
     return TimeWriter(path(name), name, c.fieldWriteOptions(), existing);
+}
+
+bool Case::unlessVanished(const Instant& t, Log& log, const std::function<void()>& work) const {
+    try {
+        work();
+        return true;
+    } catch (const std::exception& e) {
+        std::error_code ec;
+        if (fs::exists(timePath(t), ec)) {
+            throw;
+        }
+        log.warning(timePath(t).string(),
+                    ": the time folder was removed while in use (purgeWrite of a running "
+                    "sphSolve?); skipped: ",
+                    AtomicDirectory::spellTargets(e.what()));
+        return false;
+    }
 }
 
 void Case::writeFields(double t, const std::string& set, std::span<const Field> fields) const {

@@ -11,6 +11,7 @@
 #include "core/TimeSelector.h"
 
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <memory>
 #include <optional>
@@ -40,9 +41,13 @@ class Log;
 class TimeWriter {
 public:
     /// What writing a time that already exists does: swap in only the sets written
-    /// (sphSurface adding `surface/` to a time sphSolve wrote), or replace the whole folder
-    /// (sphSolve writing a time again: what was derived from the old fluid goes with it).
-    enum class Existing { keepOtherSets, replaceFolder };
+    /// (sphSample writing 0/ again), or replace the whole folder (sphSolve writing a time
+    /// again: what was derived from the old fluid goes with it). addSets is keepOtherSets
+    /// for a time that must exist: sphSurface and sphFoam adding `surface/` or
+    /// `whitewater/` to a time sphSolve wrote, which a running sphSolve's purgeWrite may
+    /// remove meanwhile. A missing time is then an Error, and a time removed before
+    /// commit() makes commit() an Error, rather than a new folder holding only that set.
+    enum class Existing { keepOtherSets, replaceFolder, addSets };
 
     TimeWriter(TimeWriter&&) = default;
     ~TimeWriter();
@@ -183,6 +188,17 @@ public:
     /// Starts writing time `t` (see TimeWriter).
     TimeWriter writeTime(double t,
                          TimeWriter::Existing existing = TimeWriter::Existing::keepOtherSets) const;
+
+    /// For the readers of a case that a running sphSolve may purge (purgeWrite) under
+    /// them: runs `work` for time `t`, and when it throws while `t`'s folder is gone, logs
+    /// one warning (the time, and what failed) and returns false instead of failing. Any
+    /// other failure is rethrown. Returns true when `work` finished.
+    /// ```cpp
+    /// for (const Instant& t : run.selectedTimes(args, log)) {
+    ///     run.unlessVanished(t, log, [&] { convert(t); });
+    /// }
+    /// ```
+    bool unlessVanished(const Instant& t, Log& log, const std::function<void()>& work) const;
     /// Writes one set of time `t` atomically: `writeTime(t)`, writeFields, commit.
     void writeFields(double t, const std::string& set, std::span<const Field> fields) const;
     void writeFields(double t, const std::string& set, std::initializer_list<Field> fields) const {

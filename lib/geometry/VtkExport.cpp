@@ -209,21 +209,25 @@ void VtkExport::run(const std::vector<Instant>& times) {
     for (const Instant& t : times) {
         auto timer = log_.timer("time");
         log_.info("Time = ", t.name);
-        for (const std::string& set : case_.particleSets(t)) {
-            const fs::path stem = vtkDir / set / (set + "_" + t.name);
-            converter.convert(case_.setPath(t, set), stem, set + " time " + t.name);
-            series.insert(set);
-            ++sets;
-        }
-        // Surface meshes (<time>/surface/*.ply) hold no positions field, so they are
-        // not particle sets; they become polygon data sets with their own series.
-        for (const fs::path& ply : surfaceMeshes(case_.timePath(t))) {
-            const std::string set = meshSetName(ply);
-            const fs::path stem = vtkDir / set / (set + "_" + t.name);
-            converter.convertMesh(ply, stem, set + " time " + t.name);
-            series.insert(set);
-            ++sets;
-        }
+        // A time that a running sphSolve's purgeWrite removes meanwhile is skipped (with a
+        // warning); what was converted of it before stays in VTK/.
+        case_.unlessVanished(t, log_, [&] {
+            for (const std::string& set : case_.particleSets(t)) {
+                const fs::path stem = vtkDir / set / (set + "_" + t.name);
+                converter.convert(case_.setPath(t, set), stem, set + " time " + t.name);
+                series.insert(set);
+                ++sets;
+            }
+            // Surface meshes (<time>/surface/*.ply) hold no positions field, so they are
+            // not particle sets; they become polygon data sets with their own series.
+            for (const fs::path& ply : surfaceMeshes(case_.timePath(t))) {
+                const std::string set = meshSetName(ply);
+                const fs::path stem = vtkDir / set / (set + "_" + t.name);
+                converter.convertMesh(ply, stem, set + " time " + t.name);
+                series.insert(set);
+                ++sets;
+            }
+        });
     }
     // PVD series list XML files only; legacy files open in ParaView as a file group.
     for (const std::string& set : options_.vtp ? series : std::set<std::string>{}) {

@@ -16,7 +16,8 @@ namespace spindrift::geometry {
 /// a `VTK/<set>.pvd` series per set listing every `<set>_<time>.vtp` there (so converting
 /// some times later keeps the others). Surface meshes `<time>/surface/<name>.ply` become
 /// polygon sets `surface` (surface.ply) or `surface_<name>`, their vertex attributes point
-/// arrays (`U.x`, `U.y`, `U.z` joined back into `U`). One log line per data set.
+/// arrays (`U.x`, `U.y`, `U.z` joined back into `U`). One log line per data set. A time
+/// that vanishes meanwhile (a running sphSolve's purgeWrite) is skipped with a warning.
 class VtkExport {
 public:
     struct Options {

@@ -61,17 +61,25 @@ void renderCase(const Case& run,
                     ": no time folder selected (run sphSolve, or check -time)");
     }
     CaseRenderer renderer(run, settings);
+    // A running sphSolve's purgeWrite may remove times under this run: each is skipped
+    // with a warning (Case::unlessVanished), whether it goes before or while it is drawn.
+    std::vector<Instant> present;
     for (const Instant& t : times) {
-        renderer.check(t, views);
+        if (run.unlessVanished(t, log, [&] { renderer.check(t, views); })) {
+            present.push_back(t);
+        }
     }
-    log.info("Rendering ", times.size(), " time(s) x ", views.size(), " view(s), ",
+    log.info("Rendering ", present.size(), " time(s) x ", views.size(), " view(s), ",
              settings.options.samples, " samples per pixel");
 
     StageTimes total;
-    Progress progress("sphRender", std::int64_t(times.size() * views.size()));
-    for (std::size_t frame = 0; frame < times.size(); ++frame) {
-        const Instant& t = times[frame];
-        for (const auto& r : renderer.render(t, views, std::uint32_t(frame))) {
+    Progress progress("sphRender", std::int64_t(present.size() * views.size()));
+    for (std::size_t frame = 0; frame < present.size(); ++frame) {
+        const Instant& t = present[frame];
+        std::vector<ViewResult> results;
+        run.unlessVanished(t, log,
+                           [&] { results = renderer.render(t, views, std::uint32_t(frame)); });
+        for (const auto& r : results) {
             const auto& s = r.times;
             const double rays =
                 double(r.stats.cameraRays + r.stats.secondaryRays + r.stats.shadowRays);

@@ -78,7 +78,8 @@ void CaseReconstruction::run(const std::vector<Instant>& times) {
               "  isoValue ", rec_.field().isoValue(), "  times ", times.size());
     Progress progress("sphSurface", static_cast<std::int64_t>(times.size()));
     for (const Instant& t : times) {
-        runTime(t);
+        // A running sphSolve's purgeWrite may remove the time meanwhile: skipped, not fatal.
+        case_.unlessVanished(t, log_, [&] { runTime(t); });
         progress.advance();
     }
     progress.finish();
@@ -107,7 +108,7 @@ void CaseReconstruction::runTime(const Instant& t) {
     {
         auto write = log_.timer("write");
         const auto start = SteadyClock::now();
-        TimeWriter w = case_.writeTime(t.value);
+        TimeWriter w = case_.writeTime(t.value, TimeWriter::Existing::addSets);
         const fs::path dir = w.setPath("surface");
         if (settings.writePly) {
             rec_.mesh().save(dir / "surface.ply");

@@ -13,7 +13,9 @@ namespace spindrift::surface {
 /// written to `<time>/surface/` as the case's system/surfaceDict (or `-dict`) asks:
 /// surface.ply (binary, normals and attributes), surface.obj, and surface.vdb with the
 /// level set `surface` and the fog volume `density`. Each time's `surface/` appears whole
-/// or not at all; one log line per time gives the counts and each stage's seconds.
+/// or not at all; one log line per time gives the counts and each stage's seconds. A time
+/// that a running sphSolve's purgeWrite removes meanwhile is skipped with a warning, and
+/// never comes back as a folder holding `surface/` alone (TimeWriter::Existing::addSets).
 ///
 /// ```cpp
 /// CaseReconstruction rec(run, log, "fluid");        // reads and checks surfaceDict

@@ -169,44 +169,58 @@ WhitewaterStats WhitewaterSimulation::run() {
     DiffuseParticles diffuse;
 
     FluidFrame frameA(*kernel_, searchSettings_), frameB(*kernel_, searchSettings_);
-    FluidFrame* a = &frameA;  // the fluid at times_[n]
-    FluidFrame* b = &frameB;  // the fluid at times_[n + 1]
+    FluidFrame* a = &frameA;  // the fluid at times_[last]
+    FluidFrame* b = &frameB;  // the fluid at times_[next]
     FluidFrame start(*kernel_, searchSettings_), end(*kernel_, searchSettings_);
-    {
+    // A running sphSolve's purgeWrite may remove fluid times under this run: a time that
+    // vanishes is skipped with a warning (Case::unlessVanished), the interval then spanning
+    // from the last time read to the next, and no whitewater is written into it.
+    const auto load = [&](std::size_t n, FluidFrame& frame) {
         auto t = log_.timer("read");
-        loadFrame(case_, times_.front(), *a);
+        return case_.unlessVanished(times_[n], log_, [&] { loadFrame(case_, times_[n], frame); });
+    };
+    std::size_t last = 0;  // the time of *a
+    while (!load(last, *a)) {
+        if (++last == times_.size()) {
+            throw Error(case_.root().string() +
+                        ": every selected fluid time was removed meanwhile");
+        }
     }
 
-    auto writeTime = [&](const Instant& t, std::int64_t made, const RemovalCounts& removed) {
+    const auto write = [&](std::size_t n, std::int64_t made, const RemovalCounts& removed) {
         auto timer = log_.timer("write");
-        TimeWriter w = case_.writeTime(t.value);
-        std::vector<Real> life(diffuse.lifetime);
-        w.writeFields(
-            "whitewater",
-            {Field::vectors("positions", interleaved(diffuse.positions)),
-             Field::vectors("U", interleaved(diffuse.U)), Field::labels("type", diffuse.type),
-             Field::scalars("lifetime", std::move(life)), Field::labels("id", diffuse.id)});
-        w.commit();
-        const auto c = diffuse.countByType();
-        stats.last = c;
-        log_.info("Time = ", t.name, "  spray = ", c[0], "  foam = ", c[1], "  bubbles = ", c[2],
-                  "  total = ", diffuse.size(), "  new = ", made, "  removed = ", removed.total(),
-                  "  clock = ", fixed(log_.elapsed(), 3), " s");
-        info << t.name << ' ' << c[0] << ' ' << c[1] << ' ' << c[2] << ' ' << diffuse.size() << ' '
-             << made << ' ' << removed.total() << ' ' << removed.expired << ' ' << removed.outside
-             << ' ' << removed.budget << ' ' << fixed(log_.elapsed(), 6) << '\n'
-             << std::flush;
+        const Instant& t = times_[n];
+        case_.unlessVanished(t, log_, [&] {
+            TimeWriter w = case_.writeTime(t.value, TimeWriter::Existing::addSets);
+            std::vector<Real> life(diffuse.lifetime);
+            w.writeFields(
+                "whitewater",
+                {Field::vectors("positions", interleaved(diffuse.positions)),
+                 Field::vectors("U", interleaved(diffuse.U)), Field::labels("type", diffuse.type),
+                 Field::scalars("lifetime", std::move(life)), Field::labels("id", diffuse.id)});
+            w.commit();
+            const auto c = diffuse.countByType();
+            stats.last = c;
+            log_.info("Time = ", t.name, "  spray = ", c[0], "  foam = ", c[1],
+                      "  bubbles = ", c[2], "  total = ", diffuse.size(), "  new = ", made,
+                      "  removed = ", removed.total(), "  clock = ", fixed(log_.elapsed(), 3),
+                      " s");
+            info << t.name << ' ' << c[0] << ' ' << c[1] << ' ' << c[2] << ' ' << diffuse.size()
+                 << ' ' << made << ' ' << removed.total() << ' ' << removed.expired << ' '
+                 << removed.outside << ' ' << removed.budget << ' ' << fixed(log_.elapsed(), 6)
+                 << '\n'
+                 << std::flush;
+        });
     };
-    writeTime(times_.front(), 0, {});
+    write(last, 0, {});
 
     std::uint64_t step = 0;
-    for (std::size_t n = 0; n + 1 < times_.size(); ++n) {
-        {
-            auto t = log_.timer("read");
-            loadFrame(case_, times_[n + 1], *b);
+    for (std::size_t next = last + 1; next < times_.size(); ++next) {
+        if (!load(next, *b)) {
+            continue;
         }
-        const double t0 = times_[n].value;
-        const double interval = times_[n + 1].value - t0;
+        const double t0 = times_[last].value;
+        const double interval = times_[next].value - t0;
         const Real dt = static_cast<Real>(interval / s.subSteps);
         std::int64_t made = 0;
         RemovalCounts removed;
@@ -248,8 +262,9 @@ WhitewaterStats WhitewaterSimulation::run() {
         }
         stats.generated += made;
         stats.removed += removed.total();
-        writeTime(times_[n + 1], made, removed);
+        write(next, made, removed);
         std::swap(a, b);  // the pointers
+        last = next;
     }
     return stats;
 }

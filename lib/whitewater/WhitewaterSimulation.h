@@ -43,7 +43,9 @@ struct WhitewaterStats {
 /// Each (sub-)step from t to t + dt: new particles from the fluid at t (DiffuseGenerator),
 /// then every particle classified and moved with the fluid at t + dt (DiffuseAdvection),
 /// then removals (DiffuseRemoval). The first selected time has no whitewater (an empty set
-/// is written); every later one has what the steps up to it made.
+/// is written); every later one has what the steps up to it made. A fluid time that a
+/// running sphSolve's purgeWrite removes during the run is skipped with a warning: the step
+/// then spans from the time before it to the time after, and nothing is written into it.
 ///
 /// Inputs: the fluid's `positions` and `U` (id when present, to match particles between
 /// times; rho and p are not needed), `constant/g`, the particle spacing and volume

@@ -162,3 +162,18 @@ if(TARGET sphSample AND TARGET sphSolve AND SPINDRIFT_PYTHON3)
                    ${CMAKE_BINARY_DIR}/bin ${CMAKE_SOURCE_DIR})
   set_tests_properties(filledTank PROPERTIES TIMEOUT 180)
 endif()
+
+# Writers and readers of one case at once (issue 16), each on a 1000-particle dam break:
+# - concurrentWriters: sphSolve with purgeWrite 2 writing every step while sphSurface,
+#   sphFoam, sphRender and sphToVTK loop over the case (no reader fails, no folder without
+#   its fluid, no staging left); a second sphSolve on a running case refuses in one line
+#   naming the holder.
+if(TARGET sphSample AND TARGET sphSolve AND TARGET sphSurface AND TARGET sphFoam
+   AND TARGET sphRender AND TARGET sphToVTK AND SPINDRIFT_PYTHON3)
+  foreach(script concurrentWriters)
+    add_test(NAME ${script}
+             COMMAND ${SPINDRIFT_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/${script}.py
+                     ${CMAKE_BINARY_DIR}/bin ${CMAKE_SOURCE_DIR})
+    set_tests_properties(${script} PROPERTIES TIMEOUT 180)
+  endforeach()
+endif()

@@ -1,6 +1,7 @@
 #include "core/AtomicDirectory.h"
 
 #include "common/TestDir.h"
+#include "core/Error.h"
 #include "core/TimeFolders.h"
 
 #include <gtest/gtest.h>
@@ -129,6 +130,38 @@ TEST(AtomicDirectory, RemoveDirectoryAtomically) {
     EXPECT_TRUE(removeDirectoryAtomically(dir / "0.2"));
     EXPECT_TRUE(entries(dir.path()).empty());
     EXPECT_FALSE(removeDirectoryAtomically(dir / "0.2"));
+}
+
+TEST(AtomicDirectory, AMissingParentIsAnErrorWhenItMustExist) {
+    // sphSurface adding surface/ to a time that sphSolve's purgeWrite removed: making the
+    // time again would leave a folder holding surface/ alone.
+    test::TestDir dir;
+    EXPECT_THROW(AtomicDirectory(dir / "0.1" / "surface", AtomicDirectory::Parent::mustExist),
+                 Error);
+    EXPECT_TRUE(entries(dir.path()).empty());
+}
+
+TEST(AtomicDirectory, CommitIntoAParentRemovedMeanwhileFailsAndMakesNothing) {
+    test::TestDir dir;
+    fs::create_directories(dir / "0.1" / "fluid");
+    AtomicDirectory a(dir / "0.1" / "surface", AtomicDirectory::Parent::mustExist);
+    std::ofstream(a.path() / "surface.ply") << "ply";
+    EXPECT_TRUE(removeDirectoryAtomically(dir / "0.1"));
+    EXPECT_THROW(a.commit(), Error);
+    EXPECT_FALSE(a.committed());
+    EXPECT_TRUE(entries(dir.path()).empty());
+}
+
+TEST(AtomicDirectory, RemovalIsNotHeldUpByAWriterStillWritingInIt) {
+    // A writer that opened a file before the removal renamed its folder keeps writing into
+    // it; the hidden folder is deleted all the same, and no name comes back.
+    test::TestDir dir;
+    fs::create_directories(dir / "0.2" / "fluid");
+    std::ofstream late(dir / "0.2" / "fluid" / "late");
+    EXPECT_TRUE(removeDirectoryAtomically(dir / "0.2"));
+    late << "written after the removal";
+    late.close();
+    EXPECT_TRUE(entries(dir.path()).empty());
 }
 
 TEST(AtomicDirectory, SpellTargetsHidesStagingNames) {

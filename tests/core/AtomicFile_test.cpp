@@ -83,5 +83,16 @@ TEST(AtomicFile, ARenameThatFailsIsAnErrorAndLeavesNoTemporary) {
     EXPECT_EQ(entryCount(dir.path()), 1u);
 }
 
+TEST(AtomicFile, AStagingFolderRemovedMeanwhileIsNotMadeAgain) {
+    // OpenVDB's surface.vdb written into sphSurface's staged surface/ of a time that
+    // sphSolve's purgeWrite removed: the time must not come back holding surface/ alone.
+    test::TestDir dir;
+    const fs::path staged = dir / "0.1" / ".surface.tmp-1-0";
+    EXPECT_THROW(AtomicFile(staged / "surface.vdb", AtomicFile::Folder::create), Error);
+    EXPECT_FALSE(fs::exists(dir / "0.1"));
+    AtomicFile fine(dir / "VTK" / "fluid" / "fluid_0.1.vtp", AtomicFile::Folder::create);
+    EXPECT_TRUE(fs::is_directory(dir / "VTK" / "fluid"));
+}
+
 }  // namespace
 }  // namespace spindrift

@@ -1,10 +1,12 @@
 #include "core/Case.h"
 
 #include "common/TestDir.h"
+#include "core/Log.h"
 
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <sstream>
 #include <thread>
 
 namespace spindrift {
@@ -198,6 +200,51 @@ TEST(Case, TimeWriterCommitsSeveralSetsAtOnce) {
         abandoned.writeFields("fluid", {Field::scalars("p", std::vector<float>{1})});
     }
     EXPECT_EQ(entries(dir.path()), (std::vector<std::string>{"0.5"}));
+}
+
+TEST(Case, AddingASetToAMissingTimeIsAnErrorAndMakesNothing) {
+    test::TestDir dir;
+    const Case run(dir.path());
+    EXPECT_THROW(run.writeTime(0.5, TimeWriter::Existing::addSets), Error);
+    EXPECT_TRUE(entries(dir.path()).empty());
+}
+
+TEST(Case, ATimeRemovedBeforeItsAddedSetIsCommittedStaysRemoved) {
+    // sphSurface against a running sphSolve's purgeWrite: no folder holding surface/ alone.
+    for (auto existing : {TimeWriter::Existing::addSets, TimeWriter::Existing::keepOtherSets}) {
+        test::TestDir dir;
+        const Case run(dir.path());
+        run.writeFields(0.5, "fluid", {Field::scalars("p", std::vector<float>{1})});
+        TimeWriter w = run.writeTime(0.5, existing);
+        std::ofstream(w.setPath("surface") / "surface.ply") << "ply\n";
+        EXPECT_TRUE(removeDirectoryAtomically(run.timePath(run.times().at(0))));
+        EXPECT_THROW(w.commit(), Error);
+        EXPECT_TRUE(entries(dir.path()).empty());
+    }
+}
+
+TEST(Case, UnlessVanishedSkipsATimeRemovedMeanwhileAndRethrowsOtherFailures) {
+    test::TestDir dir;
+    const Case run(dir.path());
+    run.writeFields(0.5, "fluid", {Field::scalars("p", std::vector<float>{1})});
+    const Instant t = run.times().at(0);
+    std::ostringstream out, err;
+    Log log("sphSurface", out, err);
+    EXPECT_TRUE(run.unlessVanished(t, log, [] {}));
+    EXPECT_THROW(run.unlessVanished(t, log, [] { throw Error("a bad field"); }), Error);
+    EXPECT_EQ(log.warnings(), 0);
+
+    EXPECT_FALSE(run.unlessVanished(t, log, [&] {
+        removeDirectoryAtomically(run.timePath(t));
+        TimeWriter w = run.writeTime(t.value, TimeWriter::Existing::addSets);
+    }));
+    EXPECT_EQ(log.warnings(), 1);
+    EXPECT_NE(err.str().find(run.timePath(t).string() + ": the time folder was removed while in "
+                                                        "use"),
+              std::string::npos)
+        << err.str();
+    EXPECT_NE(err.str().find("no such time folder"), std::string::npos) << err.str();
+    EXPECT_TRUE(entries(dir.path()).empty());
 }
 
 }  // namespace
