@@ -1,5 +1,6 @@
 // sphSolve: advances the fluid particles of a case in time (lib/solvers/Simulation).
 #include "core/Args.h"
+#include "core/AtomicDirectory.h"
 #include "core/Case.h"
 #include "core/CaseLock.h"
 #include "core/Log.h"
@@ -19,6 +20,7 @@ int main(int argc, char* argv[]) {
         Log log(args);
         Case run(args);
         const CaseLock lock(run.root(), "sphSolve", &log);  // one sphSolve per case
+        removeStaleTemporaries(run.root());  // what killed runs left half-written or half-removed
         solvers::Simulation::installSignalHandlers();
         solvers::Simulation simulation(std::move(run), log, &models::fluidModels());
         const int status = simulation.run();

@@ -3,7 +3,9 @@
 #include "core/Durability.h"
 #include "core/Error.h"
 
+#include <algorithm>
 #include <atomic>
+#include <cctype>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -37,27 +39,41 @@ std::string temporaryName(const fs::path& target, const char* tag) {
     return name;
 }
 
-// Removes `.name.tmp-PID-N` and `.name.old-PID-N` left by processes of this host that are
-// gone. The pid test cannot see other hosts' processes, so on a shared file system it may
-// only remove temporaries of pids that are not running here; that is why the name says
-// whose it is.
-void removeStale(const fs::path& target) {
-    const fs::path parent = parentOf(target);
-    std::string prefix = ".";
-    prefix += target.filename().string();
-    prefix += '.';
+// The pid in a staging name `.NAME.tmp-PID-N` or `.NAME.old-PID-N`; 0 for any other name.
+long stagingOwner(const std::string& name) {
+    if (name.empty() || name[0] != '.') {
+        return 0;
+    }
+    for (const char* tag : {".tmp-", ".old-"}) {
+        const std::size_t at = name.rfind(tag);
+        if (at == std::string::npos || at == 0) {
+            continue;
+        }
+        const std::string_view owner = std::string_view(name).substr(at + 5);  // PID-N
+        const std::size_t dash = owner.find('-');
+        const auto digits = [](std::string_view text) {
+            return !text.empty() && std::all_of(text.begin(), text.end(), [](unsigned char c) {
+                return std::isdigit(c) != 0;
+            });
+        };
+        if (dash != std::string::npos && digits(owner.substr(0, dash)) &&
+            digits(owner.substr(dash + 1))) {
+            return std::strtol(name.c_str() + at + 5, nullptr, 10);
+        }
+    }
+    return 0;
+}
+
+// Removes the staging names in `dir` that begin with `prefix` and were left by processes of
+// this host that are gone. The pid test cannot see other hosts' processes, so on a shared
+// file system it may only remove temporaries of pids that are not running here; that is
+// why the name says whose it is.
+void removeStale(const fs::path& dir, const std::string& prefix) {
     std::error_code ec;
-    for (const auto& entry : fs::directory_iterator(parent, ec)) {
+    for (const auto& entry : fs::directory_iterator(dir, ec)) {
         const std::string name = entry.path().filename().string();
-        if (name.compare(0, prefix.size(), prefix) != 0) {
-            continue;
-        }
-        const std::string rest = name.substr(prefix.size());
-        if (rest.compare(0, 4, "tmp-") != 0 && rest.compare(0, 4, "old-") != 0) {
-            continue;
-        }
-        const long pid = std::strtol(rest.c_str() + 4, nullptr, 10);
-        if (pid <= 0 || pid == getpid()) {
+        const long pid = stagingOwner(name);
+        if (pid <= 0 || pid == getpid() || name.compare(0, prefix.size(), prefix) != 0) {
             continue;
         }
         if (kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH) {
@@ -87,7 +103,10 @@ AtomicDirectory::AtomicDirectory(fs::path target, Parent mode) : target_(std::mo
     } else if (!parent.empty() && !fs::is_directory(parent, ec)) {
         throw Error(parent.string() + ": no such folder (removed meanwhile?)");
     }
-    removeStale(target_);
+    std::string prefix = ".";  // built by appending: GCC 12 warns falsely of "." + s + "."
+    prefix += target_.filename().string();
+    prefix += '.';
+    removeStale(parentOf(target_), prefix);
     temporary_ = parentOf(target_) / temporaryName(target_, "tmp");
     if (!fs::create_directory(temporary_, ec) || ec) {
         throw Error(temporary_.string() +
@@ -187,6 +206,10 @@ std::string AtomicDirectory::spellTargets(std::string_view text) {
 bool AtomicDirectory::isTemporaryName(const std::string& name) {
     return !name.empty() && name[0] == '.' &&
            (name.find(".tmp-") != std::string::npos || name.find(".old-") != std::string::npos);
+}
+
+void removeStaleTemporaries(const fs::path& dir) {
+    removeStale(dir, ".");
 }
 
 bool removeDirectoryAtomically(const fs::path& given) {

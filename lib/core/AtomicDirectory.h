@@ -72,6 +72,11 @@ private:
     bool flushed_ = false;
 };
 
+/// Removes the staging folders and files directly in `dir` (`.NAME.tmp-PID-N`,
+/// `.NAME.old-PID-N`) whose process ran on this host and runs no more: what a kill or a
+/// power loss left of a write or a removal. sphSolve sweeps its case with it at start.
+void removeStaleTemporaries(const std::filesystem::path& dir);
+
 /// Removes `dir` so that no half-removed folder is ever visible under its name: renamed
 /// to a hidden temporary first, then deleted. Returns false when `dir` did not exist.
 /// A file that a reader adds to the hidden folder while it is deleted (a process that

@@ -168,9 +168,12 @@ endif()
 #   sphFoam, sphRender and sphToVTK loop over the case (no reader fails, no folder without
 #   its fluid, no staging left); a second sphSolve on a running case refuses in one line
 #   naming the holder.
+# - killedWriters: SIGKILL of sphSolve after delays, mid-write (0 to 7 files staged) and
+#   mid-purge, and of sphSurface and sphFoam mid-write: every time folder left is whole and
+#   read by sphToVTK; the restart takes the stale lock over with one warning.
 if(TARGET sphSample AND TARGET sphSolve AND TARGET sphSurface AND TARGET sphFoam
    AND TARGET sphRender AND TARGET sphToVTK AND SPINDRIFT_PYTHON3)
-  foreach(script concurrentWriters)
+  foreach(script concurrentWriters killedWriters)
     add_test(NAME ${script}
              COMMAND ${SPINDRIFT_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/${script}.py
                      ${CMAKE_BINARY_DIR}/bin ${CMAKE_SOURCE_DIR})

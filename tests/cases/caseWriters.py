@@ -9,6 +9,7 @@ import shutil
 import struct
 import subprocess
 import sys
+import tempfile
 
 failures = 0
 passes = 0
@@ -25,6 +26,19 @@ def check(cond, what, detail=""):
 def finish():
     print("%d passed, %d failed" % (passes, failures))
     sys.exit(1 if failures else 0)
+
+
+def main(name, *parts):
+    """A test script's body: each of `parts` called as part(BINDIR, SOURCEDIR, tmp) from
+    the command line's arguments, in one temporary folder removed at the end."""
+    bindir, source = sys.argv[1], sys.argv[2]
+    tmp = tempfile.mkdtemp(prefix=name + "-")
+    try:
+        for part in parts:
+            part(bindir, source, tmp)
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+    finish()
 
 
 CONTROL = """FoamFile { version 2.0; format ascii; class dictionary; object controlDict; }
@@ -52,6 +66,7 @@ views
 }
 """
 FLUID_FIELDS = ("positions", "U", "rho", "p", "id", "phase")
+WHITEWATER_FIELDS = ("positions", "U", "type", "lifetime", "id")
 
 
 def make_case(root, bindir, source, end="0.2", every=1, purge=0, fmt="binary"):
@@ -158,6 +173,13 @@ def broken(root, name):
         return "fluid fields cut short or of different sizes: %s" % counts
     if name != "0" and not os.path.isfile(os.path.join(folder, "uniform", "time")):
         return "uniform/time missing"
+    whitewater = os.path.join(folder, "whitewater")
+    if os.path.isdir(whitewater):
+        files = [os.path.join(whitewater, f) for f in WHITEWATER_FIELDS]
+        if not all(os.path.isfile(f) for f in files) or \
+                len({field_count(f) for f in files} - {None}) != 1 or \
+                None in {field_count(f) for f in files}:
+            return "whitewater/ not whole: %s" % sorted(os.listdir(whitewater))
     surface = os.path.join(folder, "surface")
     if os.path.isdir(surface) and not os.path.isfile(os.path.join(surface, "surface.ply")):
         return "surface/ without surface.ply"

@@ -20,12 +20,11 @@ import shutil
 import socket
 import subprocess
 import sys
-import tempfile
 import threading
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from caseWriters import (broken_times, check, command, control, finish, make_case, run,  # noqa
+from caseWriters import (broken_times, check, command, main, make_case, run,  # noqa
                          staging, times)
 
 READERS = {
@@ -123,16 +122,5 @@ def two_solvers(bindir, source, tmp):
     check(code == 0 and "lock" not in err, "then a new sphSolve runs", err)
 
 
-def main():
-    bindir, source = sys.argv[1], sys.argv[2]
-    tmp = tempfile.mkdtemp(prefix="concurrentWriters-")
-    try:
-        purge_race(bindir, source, tmp)
-        two_solvers(bindir, source, tmp)
-    finally:
-        shutil.rmtree(tmp, ignore_errors=True)
-    finish()
-
-
 if __name__ == "__main__":
-    main()
+    main("concurrentWriters", purge_race, two_solvers)

@@ -178,5 +178,24 @@ TEST(AtomicDirectory, SpellTargetsHidesStagingNames) {
               "c/.0.1.old-3-4 c/a.tmp-3-4 c/.x.tmp-y");
 }
 
+TEST(AtomicDirectory, RemoveStaleTemporariesSweepsWhatGoneProcessesLeft) {
+    test::TestDir dir;
+    const pid_t child = fork();
+    if (child == 0) {
+        _exit(0);
+    }
+    waitpid(child, nullptr, 0);  // a pid of this host that runs no more
+    const std::string gone = std::to_string(child), alive = std::to_string(getpid());
+    for (const std::string& name : std::vector<std::string>{
+             ".0.1.tmp-" + gone + "-0", ".0.2.old-" + gone + "-3", ".0.3.tmp-" + alive + "-1",
+             ".sphSolve.lock", "0.4", ".0.5.tmp-x-1"}) {
+        fs::create_directory(dir / name);
+    }
+    removeStaleTemporaries(dir.path());
+    EXPECT_EQ(entries(dir.path()),
+              (std::vector<std::string>{".0.3.tmp-" + alive + "-1", ".0.5.tmp-x-1",
+                                        ".sphSolve.lock", "0.4"}));
+}
+
 }  // namespace
 }  // namespace spindrift
