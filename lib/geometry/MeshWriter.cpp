@@ -5,8 +5,10 @@
 
 #include <algorithm>
 #include <bit>
+#include <cerrno>
 #include <cstdint>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <functional>
 
@@ -24,12 +26,15 @@ void atomicWrite(const std::filesystem::path& file,
     {
         std::ofstream out(atomic.path(), std::ios::binary | std::ios::trunc);
         if (!out) {
-            throw Error::at({file.string(), 0}, "", "cannot open for writing");
+            throw Error::at({file.string(), 0}, "",
+                            std::string("cannot open for writing: ") + std::strerror(errno));
         }
         write(out);
         out.flush();
         if (!out) {
-            throw Error::at({file.string(), 0}, "", "write failed (disk full?)");
+            // errno is the failed write(2)'s: EFBIG, ENOSPC, EDQUOT, EIO.
+            throw Error::at({file.string(), 0}, "",
+                            std::string("write failed (disk full?): ") + std::strerror(errno));
         }
     }
     atomic.commit();

@@ -171,9 +171,12 @@ endif()
 # - killedWriters: SIGKILL of sphSolve after delays, mid-write (0 to 7 files staged) and
 #   mid-purge, and of sphSurface and sphFoam mid-write: every time folder left is whole and
 #   read by sphToVTK; the restart takes the stale lock over with one warning.
+# - diskFull: RLIMIT_FSIZE (unprivileged) makes sphSolve's and sphSurface's writes fail:
+#   one error line naming the file, nothing half-written; and, where root may mount in a
+#   private namespace, sphSolve filling a small tmpfs (said when not run).
 if(TARGET sphSample AND TARGET sphSolve AND TARGET sphSurface AND TARGET sphFoam
    AND TARGET sphRender AND TARGET sphToVTK AND SPINDRIFT_PYTHON3)
-  foreach(script concurrentWriters killedWriters)
+  foreach(script concurrentWriters killedWriters diskFull)
     add_test(NAME ${script}
              COMMAND ${SPINDRIFT_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/${script}.py
                      ${CMAKE_BINARY_DIR}/bin ${CMAKE_SOURCE_DIR})
