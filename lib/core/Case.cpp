@@ -209,7 +209,11 @@ Vec3d Case::gravity(Log* log) const {
         }
         return standard;
     }
-    const Vec3d value = g->get<Vec3d>("value");
+    // 1000 g: past it, a fluid falls through its own kernel support in the first steps of
+    // any time step a free surface allows; such a g is a typo (a unit or an exponent).
+    const Vec3d value = g->getCheck<Vec3d>(
+        "value", [](const Vec3d& v) { return v.norm() <= 9.81e3; },
+        "an acceleration of at most 9810 m/s^2 (1000 g)");
     g->markUsed("dimensions");
     g->reportUnused();
     return value;

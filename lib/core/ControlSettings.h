@@ -18,10 +18,10 @@ namespace spindrift {
 /// | startFrom         | firstTime, startTime, latestTime                       | latestTime |
 /// | startTime         | where `startFrom startTime` starts, s                  | 0          |
 /// | stopAt            | endTime, writeNow, noWriteNow, nextWrite               | endTime    |
-/// | endTime           | s                                                      | required   |
+/// | endTime           | s, after the start time (sphSolve)                     | required   |
 /// | deltaT            | first step, s (every step: `timeStep { type fixed; }`) | required   |
 /// | writeControl      | timeStep, runTime, adjustableRunTime                   | adjustable |
-/// | writeInterval     | steps (timeStep) or s                                  | required   |
+/// | writeInterval     | steps (timeStep) or s; at most 100000 folders to endTime | required |
 /// | purgeWrite        | keep the newest N times this run wrote; 0 all          | 0          |
 /// | writeFormat       | ascii, binary                                          | ascii      |
 /// | writePrecision    | significant digits of ascii fields                     | 6          |

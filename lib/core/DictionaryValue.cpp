@@ -60,13 +60,10 @@ double ValueReader::number() {
         ++pos_;
         return t.number;
     }
-    if (t.isWord("inf") || t.isWord("-inf") || t.isWord("nan")) {
-        ++pos_;
-        return t.text == "nan"
-                   ? std::numeric_limits<double>::quiet_NaN()
-                   : (t.text == "inf" ? 1 : -1) * std::numeric_limits<double>::infinity();
-    }
-    fail(expected);
+    // Every number a case gives is a finite quantity: an infinite or undefined one only ever
+    // ends in an empty result or a blow-up far from the key that caused it.
+    fail(t.isWord("inf") || t.isWord("-inf") || t.isWord("nan") ? expected + ", finite"
+                                                                 : expected);
 }
 
 long long ValueReader::integer() {

@@ -11,8 +11,10 @@ namespace {
 Phase readPhase(const Dictionary& d, const std::string& name) {
     Phase p;
     p.name = name;
+    // From a thin gas to twenty times osmium: outside it the particle masses and pressures
+    // leave single precision (1e-300 and 1e300 gave NaN positions in the first step).
     p.rho0 = d.getCheck<double>(
-        "rho0", [](double v) { return v > 0 && std::isfinite(v); }, "a positive density (kg/m^3)");
+        "rho0", [](double v) { return v >= 1e-3 && v <= 1e6; }, "a density in [0.001, 1e6] kg/m^3");
     p.nu = d.getCheckOrDefault<double>(
         "nu", 0.0, [](double v) { return v >= 0 && std::isfinite(v); }, "a viscosity >= 0 (m^2/s)");
     p.rho0At = d.location("rho0");

@@ -38,7 +38,7 @@ struct Phase {
 /// | key     | meaning                                          | required | default |
 /// |---------|--------------------------------------------------|----------|---------|
 /// | phases  | phase names, in `phase` field order              | no       | (fluid) |
-/// | rho0    | rest density, kg/m^3, > 0                        | yes      |         |
+/// | rho0    | rest density, kg/m^3, in [0.001, 1e6]            | yes      |         |
 /// | nu      | kinematic viscosity, m^2/s, >= 0                 | no       | 0       |
 class FluidProperties {
 public:

@@ -231,7 +231,11 @@ SampleScene::SampleScene(const Dictionary& d,
                             "unknown phase '" + region.phaseName +
                                 "'; valid (constant/fluidProperties): " + valid);
         }
-        region.velocity = r.getOrDefault<Vec3d>("U", Vec3d::Zero());
+        // Faster than sound in water the fluid is not a liquid, and past the solver's
+        // blow-up limit the first step stops the run: a unit or exponent typo.
+        region.velocity = r.getCheckOrDefault<Vec3d>(
+            "U", Vec3d::Zero(), [](const Vec3d& u) { return u.norm() <= 1500; },
+            "a velocity of at most 1500 m/s");
         if (const Dictionary* v = r.findDict("velocityField")) {
             region.velocityField = readVelocityField(*v);
         }

@@ -132,7 +132,9 @@ void readRendering(const Dictionary& dict, RenderSettings& s) {
     s.options.packets = dict.getOrDefault<bool>("packets", true);
     s.options.tileSize = dict.getCheckOrDefault<int>(
         "tileSize", 16, [](int v) { return v >= 4 && v <= 256; }, "an integer in [4, 256]");
-    s.toneMap.exposure = dict.getOrDefault<float>("exposure", 0.0f);
+    // 2^30 either way: past it every pixel is black or white.
+    s.toneMap.exposure = dict.getCheckOrDefault<float>(
+        "exposure", 0.0f, [](float e) { return std::abs(e) <= 30; }, "stops in [-30, 30]");
     if (dict.found("gamma")) {
         const auto& t = dict.tokens("gamma");
         if (t.size() == 1 && t[0].isWord("srgb")) {

@@ -1,5 +1,7 @@
 #include "solvers/RunControl.h"
 
+#include "core/FormatNumber.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -72,11 +74,44 @@ std::string RunControl::selectStartTime(const std::vector<std::string>& names,
 }
 
 void RunControl::start(double t, long index) {
+    checkSpan(t, index);
     value_ = t;
     startValue_ = t;
     index_ = index;
     startIndex_ = index;
     writeTime_ = false;
+}
+
+void RunControl::failKey(const std::string& key, const std::string& message) const {
+    if (case_) {
+        throw Error::at(case_->dict(controlDictFile).location(key), key, message);
+    }
+    throw Error(controlDictFile + ": " + key + ": " + message);
+}
+
+void RunControl::checkSpan(double t, long index) const {
+    const double end = settings_.endTime;
+    const bool restart = index > 0;
+    const bool ends = settings_.stopAt == ControlSettings::StopAt::endTime;
+    if (ends && (end < t - tolerance(t) || (!restart && end <= t + tolerance(t)))) {
+        failKey("endTime", "expected a time after the start time " + timeName(t) + ", found " +
+                               formatNumber("%.9g", end) +
+                               (restart ? " (the run restarts from time " + timeName(t) + ")"
+                                        : " (nothing would be computed)"));
+    }
+    // Every time folder holds every field: past this many, ls, sphListTimes and ParaView's
+    // series are unusable and the disk fills with copies of one flow.
+    constexpr double maxFolders = 100000;
+    if (settings_.writeControl != ControlSettings::WriteControl::timeStep && end > t) {
+        const double folders = (end - t) / settings_.writeInterval;
+        if (folders > maxFolders) {
+            failKey("writeInterval",
+                    "expected at most " + formatNumber("%.0f", maxFolders) + " time folders from " +
+                        timeName(t) + " to endTime " + formatNumber("%.9g", end) + ", found " +
+                        formatNumber("%.3g", settings_.writeInterval) + ", which writes " +
+                        formatNumber("%.3g", folders) + " (raise writeInterval)");
+        }
+    }
 }
 
 bool RunControl::running() const {

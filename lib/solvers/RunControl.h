@@ -31,7 +31,9 @@ public:
                                 const std::vector<double>& values) const;
 
     /// Sets the clock at the start: time `t` (s) and step index `index` (steps since the
-    /// case's first time, for `writeControl timeStep`).
+    /// case's first time, for `writeControl timeStep`). Throws Error naming the key when
+    /// endTime is before `t`, or not after it on a fresh start (index 0: a restart at
+    /// endTime is a finished run), or when writeInterval would write over 100000 folders.
     void start(double t, long index);
 
     double value() const { return value_; }
@@ -69,6 +71,8 @@ public:
 
 private:
     void applySettings(ControlSettings s);
+    void checkSpan(double t, long index) const;
+    [[noreturn]] void failKey(const std::string& key, const std::string& message) const;
     long writeSlot(double t) const;
 
     const Case* case_ = nullptr;

@@ -3,6 +3,7 @@
 #include "core/AtomicDirectory.h"
 #include "core/Error.h"
 #include "core/FieldIO.h"
+#include "core/FormatNumber.h"
 #include "core/Parallel.h"
 #include "core/Progress.h"
 #include "core/Stopwatch.h"
@@ -25,12 +26,6 @@ volatile std::sig_atomic_t stopFlag = 0;
 
 extern "C" void onStopSignal(int) {
     stopFlag = 1;
-}
-
-std::string format(const char* fmt, double v) {
-    char buf[64];
-    std::snprintf(buf, sizeof buf, fmt, v);
-    return buf;
 }
 
 // The time a start folder stands for, its step index and the step size in use there, from
@@ -229,6 +224,13 @@ void Simulation::readCase(const models::FluidModelRegistry* models) {
     timeStep_ = ts ? TimeStepControl(*ts, control_.settings().deltaT)
                    : TimeStepControl(Dictionary(), control_.settings().deltaT);
     speedLimit_ = blowUpSpeed(*system_, solution, spacing, g);
+    // A start already past the blow-up limit is bad input, not a blow-up of this run.
+    if (const BlowUp fast = system_->findBlowUp(static_cast<Real>(speedLimit_)); fast.index >= 0) {
+        throw Error(case_.path(startName_ + "/fluid").string() + ": fluid particle " +
+                    std::to_string(fast.index) + " (id " + std::to_string(fast.id) +
+                    ") at the start: " + fast.what + " (sphSolution maxSpeed " +
+                    formatNumber("%.3g", speedLimit_) + " m/s)");
+    }
     // A few particles slip through a corner or a thin wall in a violent run and stay there;
     // a twentieth of the fluid behind the walls is no longer fluid in its tank.
     leakLimit_ = solution.getCheckOrDefault<double>(
@@ -262,8 +264,8 @@ void Simulation::addModels(const Dictionary& schemes, const models::FluidModelRe
 void Simulation::logSetup() {
     const FluidSystem& s = *system_;
     log_.info("Case     : ", case_.root().string());
-    log_.info("Start    : time ", startName_, " (", format("%.17g", control_.value()), " s), step ",
-              control_.index());
+    log_.info("Start    : time ", startName_, " (", formatNumber("%.17g", control_.value()),
+              " s), step ", control_.index());
     log_.info("Fluid    : ", s.size(), " particles, spacing ", s.spacing(), " m, mass ", s.mass(),
               " kg, rho0 ", s.restDensity(), " kg/m^3, nu ", s.settings().nu, " m^2/s");
     log_.info("Walls    : ", s.boundary().size(), " particles in ", bodyNames_.size(),
@@ -288,9 +290,9 @@ double Simulation::chooseDeltaT() {
                                        solver_->maxDeltaT(s));
     if (choice.deltaT < timeStep_.minDeltaT()) {
         throw Error("step " + std::to_string(control_.index() + 1) +
-                    " (t = " + format("%.6g", control_.value()) + " s): the time step " +
-                    format("%.3g", choice.deltaT) + " s (limited by " + choice.limitedBy +
-                    ") fell below minDeltaT " + format("%.3g", timeStep_.minDeltaT()) +
+                    " (t = " + formatNumber("%.6g", control_.value()) + " s): the time step " +
+                    formatNumber("%.3g", choice.deltaT) + " s (limited by " + choice.limitedBy +
+                    ") fell below minDeltaT " + formatNumber("%.3g", timeStep_.minDeltaT()) +
                     " s; the run is blowing up. The last written time is intact.");
     }
     proposedDeltaT_ = choice.deltaT;
@@ -393,9 +395,9 @@ int Simulation::run() {
         const BlowUp blow = s.findBlowUp(static_cast<Real>(speedLimit_));
         if (blow.index >= 0) {
             throw Error("step " + std::to_string(control_.index()) +
-                        " (t = " + format("%.6g", control_.value()) + " s): fluid particle " +
+                        " (t = " + formatNumber("%.6g", control_.value()) + " s): fluid particle " +
                         std::to_string(blow.index) + " (id " + std::to_string(blow.id) + "): " +
-                        blow.what + " (sphSolution maxSpeed " + format("%.3g", speedLimit_) +
+                        blow.what + " (sphSolution maxSpeed " + formatNumber("%.3g", speedLimit_) +
                         " m/s); the run has blown up. Nothing was written for this step; " +
                         "the last written time is intact.");
         }
@@ -411,11 +413,11 @@ int Simulation::run() {
         st.leaked = s.countLeaks();
         if (static_cast<double>(st.leaked) > leakLimit_ * static_cast<double>(s.size())) {
             throw Error("step " + std::to_string(control_.index()) +
-                        " (t = " + format("%.6g", control_.value()) +
+                        " (t = " + formatNumber("%.6g", control_.value()) +
                         " s): " + std::to_string(st.leaked) + " of " + std::to_string(s.size()) +
                         " fluid particles are behind a wall, more than sphSolution "
                         "maxLeakedFraction " +
-                        format("%.3g", leakLimit_) +
+                        formatNumber("%.3g", leakLimit_) +
                         "; the run has blown up (walls too thin for the speeds: more "
                         "boundaryLayers in sampleDict, or a smaller time step). Nothing was "
                         "written for this step; the last written time is intact.");
@@ -425,11 +427,12 @@ int Simulation::run() {
         st.wallTime = secondsSince(stepStart);
         st.clockTime = secondsSince(runStart);
         info_->write(st);
-        log_.info("Time = ", control_.timeName(), "  dt = ", format("%.3e", dt), " (", limitedBy_,
-                  ")  particles = ", st.particles, "  iters = ", st.iterations,
-                  "  densityErr = ", format("%.3f", st.avgDensityError), "% (max ",
-                  format("%.3f", st.maxDensityError), "%)  maxU = ", format("%.3g", maxSpeed),
-                  "  leaked = ", st.leaked, "  clock = ", format("%.2f", st.clockTime), " s");
+        log_.info("Time = ", control_.timeName(), "  dt = ", formatNumber("%.3e", dt), " (",
+                  limitedBy_, ")  particles = ", st.particles, "  iters = ", st.iterations,
+                  "  densityErr = ", formatNumber("%.3f", st.avgDensityError), "% (max ",
+                  formatNumber("%.3f", st.maxDensityError),
+                  "%)  maxU = ", formatNumber("%.3g", maxSpeed), "  leaked = ", st.leaked,
+                  "  clock = ", formatNumber("%.2f", st.clockTime), " s");
         if (s.leakedEver() > leakedBefore) {
             log_.warning(s.leakedEver() - leakedBefore,
                          " more fluid particles went behind a wall at t = ", control_.timeName(),

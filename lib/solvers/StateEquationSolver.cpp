@@ -14,15 +14,17 @@ namespace {}  // namespace
 
 std::unique_ptr<EquationOfState> StateEquationSolver::readEquationOfState(const Dictionary& d,
                                                                           double rho0) {
-    const auto positive = [](double v) { return v > 0 && std::isfinite(v); };
     enum class Type { tait, linear, linearRatio };
     const Type type = d.getChoiceOrDefault<Type>(
         "type", Type::tait,
         {{"tait", Type::tait}, {"linear", Type::linear}, {"linearRatio", Type::linearRatio}});
     const bool clamp = d.getOrDefault<bool>("clampNegative", true);
     const double gamma =
-        type == Type::tait ? d.getCheckOrDefault<double>("gamma", 7.0, positive, "an exponent > 0")
-                           : 1.0;
+        type == Type::tait
+            ? d.getCheckOrDefault<double>(
+                  "gamma", 7.0, [](double v) { return v > 0 && v <= 15; },
+                  "an exponent in (0, 15] (7 for water; (rho/rho0)^gamma overflows past it)")
+            : 1.0;
     const bool hasK = d.found("k");
     const bool hasC = d.found("soundSpeed");
     if (hasK == hasC) {
@@ -32,9 +34,15 @@ std::unique_ptr<EquationOfState> StateEquationSolver::readEquationOfState(const 
     }
     double k = 0;
     if (hasK) {
-        k = d.getCheck<double>("k", positive, "a stiffness > 0");
+        // Pressures of k times a density ratio must stay far inside single precision.
+        k = d.getCheck<double>(
+            "k", [](double v) { return v > 0 && v <= 1e15; }, "a stiffness in (0, 1e15] Pa");
     } else {
-        const double c = d.getCheck<double>("soundSpeed", positive, "a speed > 0 (m/s)");
+        // Ten times water's real sound speed; SPH wants ten times the flow's speed, and a
+        // larger c only shrinks the acoustic time step toward nothing.
+        const double c = d.getCheck<double>(
+            "soundSpeed", [](double v) { return v > 0 && v <= 1.5e4; },
+            "a speed in (0, 15000] m/s");
         k = type == Type::tait ? rho0 * c * c / gamma
                                : (type == Type::linear ? c * c : rho0 * c * c);
     }

@@ -31,9 +31,9 @@ namespace spindrift::solvers {
 /// | splitting                     | Algorithm 2 instead of Algorithm 1               | off     |
 /// | acousticCfl                   | lambda of the acoustic limit                     | 0.4     |
 /// | equationOfState/type          | tait, linear, linearRatio                        | tait    |
-/// | equationOfState/k             | stiffness (Pa; linear: m^2/s^2)                  | k or c  |
-/// | equationOfState/soundSpeed    | c (m/s) instead of k (see below)                 | k or c  |
-/// | equationOfState/gamma         | Tait exponent                                    | 7       |
+/// | equationOfState/k             | stiffness (Pa; linear: m^2/s^2), (0, 1e15]       | k or c  |
+/// | equationOfState/soundSpeed    | c (m/s) in (0, 15000], instead of k (see below)  | k or c  |
+/// | equationOfState/gamma         | Tait exponent, in (0, 15]                        | 7       |
 /// | equationOfState/clampNegative | negative pressures set to zero                   | on      |
 ///
 /// With soundSpeed c, k = rho0 c^2 / gamma (tait), c^2 (linear) or rho0 c^2 (linearRatio).

@@ -30,7 +30,7 @@ namespace spindrift::surface {
 /// | key | meaning | required | default |
 /// |---|---|---|---|
 /// | type | anisotropic | yes | |
-/// | isoValue | surface threshold on f | no | 0.6 |
+/// | isoValue | surface threshold on f, in (0, 1) | no | 0.6 |
 /// | neighbourhoodRadius | R_a in kernel radii h | no | 2 (the paper's 2h) |
 /// | smoothingRadius | R_s in kernel radii h | no | 1 |
 /// | smoothing | lambda | no | 0.9 |

@@ -16,7 +16,7 @@ namespace spindrift::surface {
 /// | key | meaning | required | default |
 /// |---|---|---|---|
 /// | type | colourField | yes | |
-/// | isoValue | surface threshold on f (splashsurf -t) | no | 0.6 |
+/// | isoValue | surface threshold on f (splashsurf -t), in (0, 1) | no | 0.6 |
 ///
 /// ```
 /// field { type colourField; isoValue 0.6; }

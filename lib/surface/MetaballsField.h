@@ -14,7 +14,7 @@ namespace spindrift::surface {
 /// | key | meaning | required | default |
 /// |---|---|---|---|
 /// | type | metaballs | yes | |
-/// | isoValue | surface level of f | no | 1 |
+/// | isoValue | surface level of f, > 0 | no | 1 |
 /// | blobRadius | R in particle radii | no | 1.1 |
 /// | blobbiness | B (> 0) | no | 1 |
 ///

@@ -14,7 +14,7 @@ namespace spindrift::surface {
 /// | key | meaning | required | default |
 /// |---|---|---|---|
 /// | type | zhuBridson | yes | |
-/// | isoValue | level of phi (m; 0 is the surface) | no | 0 |
+/// | isoValue | level of phi (m; 0 is the surface), within the kernel support either side | no | 0 |
 /// | radius | R in particle spacings (2 r) | no | 4 (the survey's choice) |
 /// | particleRadiusFactor | r_bar in particle radii | no | 1 |
 ///

@@ -124,6 +124,16 @@ if(SPINDRIFT_PYTHON3)
   set_tests_properties(hostileBytes PROPERTIES TIMEOUT 120)
 endif()
 
+# Numbers that parse but mean nothing for their key (non-finite, outside the key's range, an
+# end before the start, 4e7 time folders) are one error line with file:line, key, range
+# and value, for every application (issue 16).
+if(SPINDRIFT_PYTHON3)
+  add_test(NAME hostileValues
+           COMMAND ${SPINDRIFT_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/hostileValues.py
+                   ${CMAKE_BINARY_DIR}/bin ${CMAKE_SOURCE_DIR})
+  set_tests_properties(hostileValues PROPERTIES TIMEOUT 180)
+endif()
+
 # The damBreak tutorial's Allrun (make demo) cut to 0.16 s in a copy, sample to rendered
 # PNGs and VTK/, and every .pvd series it writes opened with ParaView's PVDReader: every
 # point and array at every time against the case's field files and meshes (issue 14: the
