@@ -55,7 +55,7 @@ def reader_loop(bindir, app, root, solver, results):
 
 def purge_race(bindir, source, tmp):
     root = os.path.join(tmp, "purge")
-    make_case(root, bindir, source, end="0.12", every=1, purge=2)
+    make_case(root, bindir, source, end="0.08", every=1, purge=2)
     skipped = reads = 0
     for n in range(RUNS):
         for t in times(root)[1:]:

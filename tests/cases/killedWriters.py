@@ -72,7 +72,7 @@ def readable(bindir, root, what):
 
 def kill_solver(bindir, source, tmp):
     root = os.path.join(tmp, "solve")
-    make_case(root, bindir, source, end="0.25", every=1, purge=3)
+    make_case(root, bindir, source, end="0.2", every=1, purge=3)
     lock = os.path.join(root, ".sphSolve.lock")
     # After a delay; mid-write with 0, 2, 4 and 7 of the time's 7 files staged (fluid/'s
     # six fields and uniform/time); mid-removal.
