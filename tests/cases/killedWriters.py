@@ -25,8 +25,8 @@ import sys
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from caseWriters import (broken_times, check, command, main, make_case, run,  # noqa
-                         staging, times)
+from caseWriters import (broken_times, check, command, control, main, make_case,  # noqa
+                         run, staging, times)
 
 
 def owned(paths, pid, tag):
@@ -72,7 +72,8 @@ def readable(bindir, root, what):
 
 def kill_solver(bindir, source, tmp):
     root = os.path.join(tmp, "solve")
-    make_case(root, bindir, source, end="0.2", every=1, purge=3)
+    # An end time that no run reaches before its kill, however fast the machine.
+    make_case(root, bindir, source, end="10", every=1, purge=3)
     lock = os.path.join(root, ".sphSolve.lock")
     # After a delay; mid-write with 0, 2, 4 and 7 of the time's 7 files staged (fluid/'s
     # six fields and uniform/time); mid-removal.
@@ -102,6 +103,7 @@ def kill_solver(bindir, source, tmp):
         previous = proc.pid if os.path.exists(lock) else None
     check(mid_write >= 1, "at least one kill landed while sphSolve was writing a time "
           "(%d of %d)" % (mid_write, len(plan)))
+    control(root, end="%.6g" % (float(times(root)[-1]) + 0.005), every=1, purge=3)
     code, out, err = run(bindir, "sphSolve", "-case", root)
     check(code == 0, "the run restarted after the kills ends normally", err)
     if previous:
