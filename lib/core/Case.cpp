@@ -325,9 +325,11 @@ std::vector<Field> Case::readFields(const fs::path& dir, std::vector<Skipped>* s
 }
 
 TimeWriter Case::writeTime(double t, TimeWriter::Existing existing) const {
-    const ControlSettings c = control();
-    const std::string name = c.timeName(t);
-    return TimeWriter(path(name), name, c.fieldWriteOptions(), existing);
+    return writeTime(control().timeName(t), existing);
+}
+
+TimeWriter Case::writeTime(const std::string& name, TimeWriter::Existing existing) const {
+    return TimeWriter(path(name), name, control().fieldWriteOptions(), existing);
 }
 
 bool Case::unlessVanished(const Instant& t, Log& log, const std::function<void()>& work) const {

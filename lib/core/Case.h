@@ -188,6 +188,9 @@ public:
     /// Starts writing time `t` (see TimeWriter).
     TimeWriter writeTime(double t,
                          TimeWriter::Existing existing = TimeWriter::Existing::keepOtherSets) const;
+    /// Starts writing the time folder `name`, spelt by the caller (sphSolve, whose
+    /// timePrecision may have been raised to keep two times apart).
+    TimeWriter writeTime(const std::string& name, TimeWriter::Existing existing) const;
 
     /// For the readers of a case that a running sphSolve may purge (purgeWrite) under
     /// them: runs `work` for time `t`, and when it throws while `t`'s folder is gone, logs

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <system_error>
 
 namespace spindrift::solvers {
@@ -35,6 +36,9 @@ RunControl::RunControl(ControlSettings settings) {
 }
 
 void RunControl::applySettings(ControlSettings s) {
+    if (widenedPrecision_ > s.timeName.precision()) {
+        s.timeName = TimeName(s.timeName.format(), widenedPrecision_);
+    }
     settings_ = s;
     using SA = ControlSettings::StopAt;
     if (s.stopAt == SA::writeNow || s.stopAt == SA::noWriteNow) {
@@ -76,6 +80,7 @@ std::string RunControl::selectStartTime(const std::vector<std::string>& names,
 void RunControl::start(double t, long index) {
     checkSpan(t, index);
     value_ = t;
+    lastWrittenValue_ = t;
     startValue_ = t;
     index_ = index;
     startIndex_ = index;
@@ -203,6 +208,46 @@ bool RunControl::reReadIfModified() {
     d.reportUnused();
     applySettings(s);
     return true;
+}
+
+std::string RunControl::writeName(std::string& widened) {
+    widened.clear();
+    const int from = settings_.timeName.precision();
+    std::string name = timeName(value_);
+    if (value_ == lastWrittenValue_) {
+        return name;  // writing the start time again (stopAt writeNow at once)
+    }
+    // A name must tell this time from the one before and read back as it: rounded by less
+    // than a tenth of the gap between them, so that no folder bears a later time's name.
+    const double gap = std::abs(value_ - lastWrittenValue_);
+    const auto misleads = [&](const std::string& n) {
+        const std::optional<double> read = TimeName::parse(n);
+        return n == timeName(lastWrittenValue_) || !read || std::abs(*read - value_) > 0.1 * gap;
+    };
+    while (misleads(name) && settings_.timeName.precision() < 17) {
+        // 17 significant digits tell any two doubles apart.
+        settings_.timeName =
+            TimeName(settings_.timeName.format(), settings_.timeName.precision() + 1);
+        name = timeName(value_);
+    }
+    if (settings_.timeName.precision() != from) {
+        widenedPrecision_ = settings_.timeName.precision();
+        widened = "timePrecision raised from " + std::to_string(from) + " to " +
+                  std::to_string(widenedPrecision_) + " to name time " + name + " apart from " +
+                  timeName(lastWrittenValue_) + " (it was '" +
+                  TimeName(settings_.timeName.format(), from)(value_) + "', and " +
+                  timeName(lastWrittenValue_) + " was '" +
+                  TimeName(settings_.timeName.format(), from)(lastWrittenValue_) +
+                  "'); raise timePrecision in system/controlDict to choose";
+    }
+    if (misleads(name)) {
+        throw Error("time " + formatNumber("%.17g", value_) +
+                    " s spells as the time written before it, '" + name +
+                    "', or rounds to another time, at any timePrecision; the times are too close "
+                    "to write apart");
+    }
+    lastWrittenValue_ = value_;
+    return name;
 }
 
 std::vector<std::string> RunControl::recordWrite(const std::string& name) {

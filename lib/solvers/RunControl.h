@@ -63,6 +63,13 @@ public:
     /// caller catches it).
     bool reReadIfModified();
 
+    /// The folder name of the current time, for writing it. When timePrecision spells it
+    /// as the previous time written (or the start time), the precision is raised until the
+    /// two differ, as OpenFOAM does, and `widened` says from what to what (else it is left
+    /// empty); the raised precision holds for the rest of the run, a controlDict re-read
+    /// included.
+    std::string writeName(std::string& widened);
+
     /// Remembers that `name` was written; returns the names to delete for purgeWrite.
     std::vector<std::string> recordWrite(const std::string& name);
 
@@ -86,6 +93,8 @@ private:
     bool stopWrites_ = true;
     bool stopNow_ = false;
     std::vector<std::string> written_;
+    double lastWrittenValue_ = 0;  ///< the start time, then each time written
+    int widenedPrecision_ = 0;     ///< timePrecision raised by writeName; 0: not raised
 };
 
 }  // namespace spindrift::solvers

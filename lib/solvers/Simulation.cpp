@@ -302,11 +302,7 @@ double Simulation::chooseDeltaT() {
 
 void Simulation::writeTime(const std::string& name) {
     FieldWriteOptions options = control_.settings().fieldWriteOptions();
-    TimeWriter dir = case_.writeTime(control_.value(), TimeWriter::Existing::replaceFolder);
-    if (dir.timeName() != name) {
-        throw Error("sphSolve: time " + name + " would be written as '" + dir.timeName() +
-                    "' (controlDict's timeFormat changed under the run?)");
-    }
+    TimeWriter dir = case_.writeTime(name, TimeWriter::Existing::replaceFolder);
     options.location = name + "/fluid";
     sph::writeParticleSet(system_->fluid(), dir.setPath("fluid"), options);
     if (system_->hasMovingBoundaries()) {
@@ -440,7 +436,11 @@ int Simulation::run() {
             leakedBefore = s.leakedEver();
         }
         if (control_.writeTime()) {
-            const std::string name = control_.timeName();
+            std::string widened;
+            const std::string name = control_.writeName(widened);
+            if (!widened.empty()) {
+                log_.warning(widened);
+            }
             auto writeTimer = log_.timer("write");
             writeTime(name);
             ++writes;

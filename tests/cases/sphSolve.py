@@ -163,6 +163,27 @@ def main():
               "a controlDict edit (stopAt writeNow) stops the running solver", text[-1500:])
         check(complete(case, times(case)[-1]), "and the time it stopped at is written")
 
+        # Two write times that timePrecision spells alike (1 decimal, fixed: 0.05 and 0.10
+        # would both follow '0.0'/'0.1' and 0.15 replace '0.1'): the precision is raised
+        # once, with one warning, as OpenFOAM does, and every time gets its own folder.
+        case = os.path.join(tmp, "precision")
+        make_case(case, bindir, source, "0.15")
+        path = os.path.join(case, "system", "controlDict")
+        text = open(path).read().replace("timeFormat general; timePrecision 6;",
+                                         "timeFormat fixed; timePrecision 1;")
+        with open(path, "w") as f:
+            f.write(text)
+        p = subprocess.run([os.path.join(bindir, "sphSolve"), "-case", case],
+                           capture_output=True, text=True)
+        warnings = [l for l in p.stderr.splitlines() if "warning" in l]
+        written = [t for t in times(case) if t != "0"]
+        check(p.returncode == 0 and written == ["0.05", "0.10", "0.15"]
+              and all(complete(case, t) for t in written),
+              "timePrecision too small: each write time gets its own folder (%s)" % written,
+              p.stderr[-1500:])
+        check(len(warnings) == 1 and "timePrecision raised from 1 to 2" in warnings[0],
+              "and one warning says the precision was raised", "\n".join(warnings))
+
         # Bad input: one error line naming file:line and key; nothing written.
         case = os.path.join(tmp, "bad")
         make_case(case, bindir, source, "0.1")
