@@ -212,6 +212,9 @@ void VtkExport::run(const std::vector<Instant>& times) {
         // A time that a running sphSolve's purgeWrite removes meanwhile is skipped (with a
         // warning); what was converted of it before stays in VTK/.
         case_.unlessVanished(t, log_, [&] {
+            if (!fs::is_directory(case_.timePath(t))) {  // gone since it was listed
+                throw Error(case_.timePath(t).string() + ": no such time folder");
+            }
             for (const std::string& set : case_.particleSets(t)) {
                 const fs::path stem = vtkDir / set / (set + "_" + t.name);
                 converter.convert(case_.setPath(t, set), stem, set + " time " + t.name);
