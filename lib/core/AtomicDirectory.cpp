@@ -117,7 +117,8 @@ AtomicDirectory::AtomicDirectory(fs::path target, Parent mode) : target_(std::mo
 AtomicDirectory::AtomicDirectory(AtomicDirectory&& other) noexcept
     : target_(std::move(other.target_))
     , temporary_(std::move(other.temporary_))
-    , committed_(other.committed_) {
+    , committed_(other.committed_)
+    , flushed_(other.flushed_) {
     other.committed_ = true;  // the moved-from object must not remove anything
 }
 
