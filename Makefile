@@ -70,7 +70,9 @@ install: build
 format:
 	find lib applications tests -name '*.h' -o -name '*.cpp' | xargs clang-format -i --style=file:etc/clang-format
 
-# libFuzzer targets (clang): the dictionary parser and the field reader.
+# libFuzzer targets (clang): the dictionary parser, the field reader, the option parser, the
+# PLY reader, mesh import (assimp) and the .vdb reader (tests/fuzz/run.sh runs them in turn).
+FUZZ_TARGETS = fuzz_dictionary fuzz_field fuzz_options fuzz_ply fuzz_mesh fuzz_vdb
 FUZZ_DIR ?= build-fuzz
 FUZZ_SECONDS ?= 600
 DEPS_FUZZ = clang libclang-rt-14-dev libomp-14-dev
@@ -78,8 +80,8 @@ fuzz:
 	@$(MAKE) --no-print-directory deps DEPS_BUILD="$(DEPS_FUZZ)" DEPS_INTEROP= DEPS_CURRENT=
 	cmake -S . -B $(FUZZ_DIR) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSPINDRIFT_FUZZ=ON \
 	      -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ -DPORTABLE=ON
-	cmake --build $(FUZZ_DIR) -j $(JOBS) --target fuzz_dictionary fuzz_field
-	./tests/fuzz/run.sh $(FUZZ_DIR) $(FUZZ_SECONDS)
+	cmake --build $(FUZZ_DIR) -j $(JOBS) --target $(FUZZ_TARGETS)
+	FUZZ_TARGETS="$(FUZZ_TARGETS)" ./tests/fuzz/run.sh $(FUZZ_DIR) $(FUZZ_SECONDS)
 
 clean:
 	rm -rf $(BUILD_DIR) $(FUZZ_DIR)
