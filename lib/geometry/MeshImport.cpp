@@ -13,7 +13,7 @@
 #include <unordered_map>
 
 // TriangleMesh::load: the mesh file formats in, through assimp (and PlyReader for PLY
-// files with vertex attributes, which assimp drops).
+// files, whose vertex attributes assimp drops).
 
 namespace spindrift::geometry {
 
@@ -115,10 +115,14 @@ TriangleMesh TriangleMesh::load(const std::filesystem::path& file) {
     if (!std::filesystem::is_regular_file(file)) {
         throw Error::at({file.string(), 0}, "", "cannot read surface: no such file");
     }
-    // assimp drops a PLY's per-vertex attributes (U.x, ...): such files go to PlyReader.
-    TriangleMesh mesh = lowerExtension(file) == ".ply" && PlyReader::hasVertexAttributes(file)
-                            ? PlyReader::readAny(file)
-                            : loadWithAssimp(file);
+    // Every PLY goes to PlyReader: assimp drops per-vertex attributes (U.x, ...), and its
+    // PLY importer aborts the process (a failed ai_assert) on some malformed files.
+    TriangleMesh mesh;
+    if (lowerExtension(file) == ".ply") {
+        mesh = PlyReader::canRead(file) ? PlyReader::read(file) : PlyReader::readAny(file);
+    } else {
+        mesh = loadWithAssimp(file);
+    }
     if (lowerExtension(file) == ".stl") {
         weldByPosition(mesh);
     }

@@ -7,10 +7,13 @@
 #include <algorithm>
 #include <atomic>
 #include <bit>
+#include <charconv>
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <sstream>
@@ -49,6 +52,24 @@ bool isStandard(const std::string& n) {
     return n == "x" || n == "y" || n == "z" || n == "nx" || n == "ny" || n == "nz";
 }
 
+/// Bytes of a PLY scalar type in a binary file; 0 for a name that is not one.
+std::size_t scalarSize(const std::string& t) {
+    if (t == "char" || t == "uchar" || t == "int8" || t == "uint8")
+        return 1;
+    if (t == "short" || t == "ushort" || t == "int16" || t == "uint16")
+        return 2;
+    if (t == "int" || t == "uint" || t == "int32" || t == "uint32" || t == "float" ||
+        t == "float32")
+        return 4;
+    if (t == "double" || t == "float64")
+        return 8;
+    return 0;
+}
+
+bool isIntegerType(const std::string& t) {
+    return scalarSize(t) > 0 && t != "float" && t != "float32" && t != "double" && t != "float64";
+}
+
 /// A PLY header as written: the one parse both readers start from.
 struct PlyHeader {
     struct Property {
@@ -64,6 +85,7 @@ struct PlyHeader {
     std::string format;
     std::vector<Element> elements;
     std::streamoff dataOffset = 0;  ///< bytes of header
+    std::uintmax_t fileSize = 0;    ///< bytes of header and data
 
     /// Whether the vertex element has scalar properties beyond position and normal.
     bool hasVertexAttributes() const {
@@ -100,8 +122,16 @@ PlyHeader parseHeader(const fs::path& file) {
         if (key == "format") {
             words >> h.format;
         } else if (key == "element") {
+            // The count sizes what the readers allocate: a word that is not a plain unsigned
+            // number ("-1", "4x") must not become one.
             PlyHeader::Element e;
-            words >> e.name >> e.count;
+            std::string count;
+            words >> e.name >> count;
+            const auto [end, ec] =
+                std::from_chars(count.data(), count.data() + count.size(), e.count);
+            if (count.empty() || ec != std::errc{} || end != count.data() + count.size()) {
+                fail(file, "element '" + e.name + "': expected a count, found '" + count + "'");
+            }
             h.elements.push_back(e);
         } else if (key == "property") {
             if (h.elements.empty()) {
@@ -113,9 +143,25 @@ PlyHeader parseHeader(const fs::path& file) {
                 words >> p.countType >> p.type;
             }
             words >> p.name;
+            if (scalarSize(p.type) == 0) {
+                fail(file, "property '" + p.name + "': unknown type '" + p.type + "'");
+            }
+            if (p.countType.size() > 0 && !isIntegerType(p.countType)) {
+                fail(file, "property '" + p.name +
+                               "': a list's count type must be an integer "
+                               "type, found '" +
+                               p.countType + "'");
+            }
             h.elements.back().properties.push_back(p);
         } else if (key == "end_header") {
-            h.dataOffset = in.tellg();
+            std::error_code ec;
+            h.fileSize = fs::file_size(file, ec);
+            const std::streamoff at = in.tellg();
+            // At the end of the file (no data, no newline) tellg has no position to give.
+            h.dataOffset = at >= 0 ? at : static_cast<std::streamoff>(h.fileSize);
+            if (ec || h.fileSize < std::uintmax_t(h.dataOffset)) {
+                fail(file, "cannot take the file's size");
+            }
             return h;
         }
     }
@@ -234,7 +280,7 @@ std::size_t unpackFaces(const Layout& layout,
     constexpr std::size_t triangleBytes = 1 + 3 * 4;
     // sphSurface writes triangles only: each face is 13 bytes, unpacked in parallel. Any other
     // corner count sends the whole block through the sequential polygon path.
-    if (n * triangleBytes <= size) {
+    if (n <= size / triangleBytes) {
         std::atomic<bool> allTriangles = true;
         mesh.triangles.resize(n);
         parallelFor(0, std::int64_t(n), [&](std::int64_t i) {
@@ -252,6 +298,9 @@ std::size_t unpackFaces(const Layout& layout,
         }
     }
     mesh.triangles.clear();
+    if (n > size) {
+        return 0;  // each face takes at least its corner count's byte
+    }
     mesh.triangles.reserve(n);
     std::size_t at = 0;
     std::vector<std::int32_t> poly;
@@ -282,7 +331,8 @@ public:
         : file_(file)
         , in_(file, std::ios::binary)
         , format_(header.format)
-        , elements_(header.elements) {
+        , elements_(header.elements)
+        , fileSize_(header.fileSize) {
         if (!in_ || !in_.seekg(header.dataOffset)) {
             fail("cannot open file");
         }
@@ -295,6 +345,14 @@ public:
         }
         TriangleMesh mesh;
         for (const PlyHeader::Element& e : elements_) {
+            if (e.properties.empty()) {
+                // Nothing to read, whatever the count; vertices must have a position.
+                if (e.name == "vertex" && e.count > 0) {
+                    fail("element 'vertex' has no properties");
+                }
+                continue;
+            }
+            checkCount(e);
             if (e.name == "vertex") {
                 readVertices(e, mesh);
             } else if (e.name == "face") {
@@ -313,17 +371,51 @@ public:
 private:
     [[noreturn]] void fail(const std::string& what) const { geometry::fail(file_, what); }
 
-    static std::size_t sizeOf(const std::string& t) {
-        if (t == "char" || t == "uchar" || t == "int8" || t == "uint8")
-            return 1;
-        if (t == "short" || t == "ushort" || t == "int16" || t == "uint16")
-            return 2;
-        if (t == "int" || t == "uint" || t == "int32" || t == "uint32" || t == "float" ||
-            t == "float32")
-            return 4;
-        if (t == "double" || t == "float64")
-            return 8;
-        return 0;
+    /// Bytes from the reading position to the end of the file.
+    std::uintmax_t bytesLeft() {
+        const std::streamoff at = in_.tellg();
+        return at >= 0 && std::uintmax_t(at) <= fileSize_ ? fileSize_ - std::uintmax_t(at) : 0;
+    }
+
+    /// The element's items must fit in what is left of the file (each property takes at least
+    /// one byte, or its binary size), before anything is allocated for them: a count is only
+    /// a claim of the file's.
+    void checkCount(const PlyHeader::Element& e) {
+        std::uintmax_t itemBytes = 0;
+        for (const PlyHeader::Property& p : e.properties) {
+            itemBytes +=
+                format_ == "ascii" ? 1 : scalarSize(p.countType.empty() ? p.type : p.countType);
+        }
+        listLimit_ = bytesLeft();
+        if (e.count > listLimit_ / itemBytes) {
+            fail("truncated data: element '" + e.name + "' of " + std::to_string(e.count) +
+                 " items needs at least " + std::to_string(itemBytes) + " bytes each, but only " +
+                 std::to_string(listLimit_) + " are left");
+        }
+    }
+
+    /// A list's length: a whole number that what is left of the file can hold.
+    std::size_t listLength(const std::string& type) {
+        const double n = value(type);
+        if (!(n >= 0) || n != std::floor(n) || n > double(listLimit_)) {
+            std::ostringstream m;
+            m << "list length " << n << " is not a count the rest of the file can hold";
+            fail(m.str());
+        }
+        return static_cast<std::size_t>(n);
+    }
+
+    /// A vertex index: a whole number within int (checkConsistent checks the range).
+    int vertexIndex(const std::string& type) {
+        const double v = value(type);
+        if (!(v >= double(std::numeric_limits<int>::min()) &&
+              v <= double(std::numeric_limits<int>::max())) ||
+            v != std::floor(v)) {
+            std::ostringstream m;
+            m << "vertex index " << v << " is not an integer of at most 32 bits";
+            fail(m.str());
+        }
+        return static_cast<int>(v);
     }
 
     double value(const std::string& type) {
@@ -334,10 +426,7 @@ private:
             }
             return v;
         }
-        const std::size_t n = sizeOf(type);
-        if (n == 0) {
-            fail("unknown property type '" + type + "'");
-        }
+        const std::size_t n = scalarSize(type);  // the header parser checked the type
         unsigned char b[8];
         if (!in_.read(reinterpret_cast<char*>(b), static_cast<std::streamsize>(n))) {
             fail("truncated data");
@@ -374,7 +463,7 @@ private:
             value(p.type);
             return;
         }
-        const auto n = static_cast<std::size_t>(value(p.countType));
+        const std::size_t n = listLength(p.countType);
         for (std::size_t k = 0; k < n; ++k) {
             value(p.type);
         }
@@ -384,8 +473,8 @@ private:
         mesh.vertices.resize(e.count, Vec3f::Zero());
         bool hasNormals = false;
         for (const PlyHeader::Property& p : e.properties) {
-            if (p.name == "nx") {
-                hasNormals = true;
+            if (p.name == "nx" || p.name == "ny" || p.name == "nz") {
+                hasNormals = true;  // any component: each is stored into normals
             } else if (!isStandard(p.name) && p.countType.empty()) {
                 mesh.attributes[p.name].resize(e.count);
             }
@@ -427,10 +516,10 @@ private:
                     skip(p);
                     continue;
                 }
-                const auto n = static_cast<std::size_t>(value(p.countType));
+                const std::size_t n = listLength(p.countType);
                 poly.resize(n);
                 for (std::size_t k = 0; k < n; ++k) {
-                    poly[k] = static_cast<int>(value(p.type));
+                    poly[k] = vertexIndex(p.type);
                 }
                 // Fan triangulation: PLY polygons are convex in practice (quads from meshers).
                 for (std::size_t k = 2; k < n; ++k) {
@@ -444,6 +533,8 @@ private:
     std::ifstream in_;
     std::string format_;
     std::vector<PlyHeader::Element> elements_;
+    std::uintmax_t fileSize_ = 0;
+    std::uintmax_t listLimit_ = 0;  ///< bytes left at the start of the current element
 };
 
 }  // namespace
@@ -488,17 +579,18 @@ TriangleMesh PlyReader::read(const fs::path& file) {
     if (std::fread(data.data(), 1, data.size(), f.get()) != data.size()) {
         fail(file, "read error");
     }
-    const std::size_t vertexBytes = layout->vertexCount * 4 * layout->vertexProperties.size();
+    const std::size_t vertexStride = 4 * layout->vertexProperties.size();
     TriangleMesh mesh;
     std::size_t at = 0;
     const auto vertices = [&] {
-        if (at + vertexBytes > data.size()) {
+        // Divided, not multiplied: a hostile count must not wrap the product around.
+        if (layout->vertexCount > (data.size() - at) / vertexStride) {
             fail(file, "truncated data: expected " + std::to_string(layout->vertexCount) +
                            " vertices of " + std::to_string(layout->vertexProperties.size()) +
                            " floats");
         }
         unpackVertices(*layout, data.data() + at, mesh);
-        at += vertexBytes;
+        at += layout->vertexCount * vertexStride;
     };
     const auto faces = [&] {
         const std::size_t used = unpackFaces(*layout, data.data() + at, data.size() - at, mesh);

@@ -18,7 +18,7 @@ namespace spindrift::geometry {
 ///
 /// The general way, readAny(), reads any PLY (ascii or binary of either byte order, any
 /// scalar types) one value at a time, keeping named vertex attributes, which assimp drops:
-/// TriangleMesh::load uses it for such files. load() takes the direct way when it can and
+/// TriangleMesh::load uses it for every PLY the direct reader does not take. load() takes the direct way when it can and
 /// TriangleMesh::load (assimp for other formats) otherwise, so it reads every file
 /// TriangleMesh does.
 ///

@@ -22,10 +22,10 @@ namespace spindrift::geometry {
 /// `attributes` (each #V values; a vector attribute is stored as three scalars `U.x`, `U.y`,
 /// `U.z`, as PLY properties are).
 ///
-/// Reading goes through assimp (OBJ, STL, PLY, glTF/GLB, FBX and whatever else assimp
+/// Reading goes through assimp (OBJ, STL, OFF, glTF/GLB, FBX and whatever else assimp
 /// knows), with all meshes of a scene flattened into one, node transforms applied, triangulated
-/// and identical vertices joined. PLY files are read by our own reader when they carry extra
-/// vertex properties, so attributes written by `save` come back (assimp drops them).
+/// and identical vertices joined. PLY files are read by our own reader (PlyReader), so
+/// attributes written by `save` come back (assimp drops them).
 /// Writing is our own: binary little-endian PLY (with normals and attributes), OBJ (with
 /// normals) and binary STL, chosen by extension; files appear atomically (temporary + rename).
 class TriangleMesh {
