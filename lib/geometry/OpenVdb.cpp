@@ -3,13 +3,238 @@
 #include "core/AtomicFile.h"
 #include "core/Error.h"
 
+#include <openvdb/io/DelayedLoadMetadata.h>
+#include <openvdb/io/GridDescriptor.h>
+
 #include <algorithm>
+#include <cctype>
+#include <cstdint>
+#include <fstream>
+#include <limits>
 #include <mutex>
 #include <vector>
 
 namespace spindrift::vdb {
 
 namespace fs = std::filesystem;
+
+namespace {
+
+/// Walks the parts of a .vdb file that tell OpenVDB how much to allocate (string lengths,
+/// metadata sizes, grid offsets, the root node's tile and child counts) and checks each
+/// against the bytes the file has, before OpenVDB reads it: OpenVDB takes them as given,
+/// so that a corrupt length made it allocate gigabytes (a 1.4 GB grid name) or loop for
+/// billions of root tiles. Reads file format versions 222 to 224 (OpenVDB 3 to 12), with
+/// grid offsets, as io::File writes them.
+class VdbScan {
+public:
+    explicit VdbScan(const fs::path& file) : file_(file), in_(file, std::ios::binary) {
+        std::error_code ec;
+        size_ = fs::file_size(file, ec);
+        if (!in_ || ec) {
+            fail("cannot open the file");
+        }
+    }
+
+    /// Checks the header and every grid's descriptor, metadata, transform and root node;
+    /// a grid named `floatGrid` must be a float grid (its absence is the caller's error).
+    void run(const std::string& floatGrid) {
+        if (read<std::int64_t>("the header") != openvdb::OPENVDB_MAGIC) {
+            fail("not a VDB file (no magic number)");
+        }
+        version_ = read<std::uint32_t>("the header");
+        if (version_ < openvdb::OPENVDB_FILE_VERSION_NODE_MASK_COMPRESSION ||
+            version_ > openvdb::OPENVDB_FILE_VERSION_MULTIPASS_IO) {
+            fail("file format version " + std::to_string(version_) + ", expected " +
+                 std::to_string(openvdb::OPENVDB_FILE_VERSION_NODE_MASK_COMPRESSION) + " to " +
+                 std::to_string(openvdb::OPENVDB_FILE_VERSION_MULTIPASS_IO));
+        }
+        library_.first = read<std::uint32_t>("the header");
+        library_.second = read<std::uint32_t>("the header");
+        if (read<char>("the header") == 0) {
+            fail("no grid offsets (a stream, not a file io::File writes)");
+        }
+        char uuid[36];
+        if (!in_.read(uuid, sizeof uuid)) {
+            fail("truncated in the header");
+        }
+        for (int i = 0; i < 36; ++i) {
+            const bool dash = i == 8 || i == 13 || i == 18 || i == 23;
+            if (dash ? uuid[i] != '-' : !std::isxdigit(static_cast<unsigned char>(uuid[i]))) {
+                fail("the header's UUID is not one");
+            }
+        }
+        metadata("the file metadata");
+        const auto grids = read<std::int32_t>("the grid count");
+        if (grids < 0) {
+            fail("grid count " + std::to_string(grids));
+        }
+        for (std::int32_t g = 0; g < grids; ++g) {
+            const std::string unique = string("a grid name");
+            const std::string type = string("a grid type");
+            const std::string name = openvdb::io::GridDescriptor::stripSuffix(unique);
+            const bool instance = !string("a grid's parent").empty();
+            const auto gridPos = read<std::int64_t>("a grid's offsets");
+            const auto blockPos = read<std::int64_t>("a grid's offsets");
+            const auto endPos = read<std::int64_t>("a grid's offsets");
+            // Each descriptor leads to the next one through its endPos: they must go forward,
+            // or OpenVDB reads the same one as often as the count says.
+            const std::int64_t here = in_.tellg();
+            if (!(here <= gridPos && gridPos <= blockPos && blockPos <= endPos &&
+                  std::uint64_t(endPos) <= size_)) {
+                fail("grid '" + name + "': offsets " + std::to_string(gridPos) + ", " +
+                     std::to_string(blockPos) + ", " + std::to_string(endPos) +
+                     " do not lie in order within the file's " + std::to_string(size_) + " bytes");
+            }
+            const bool isFloat = type == openvdb::FloatGrid::gridType() ||
+                                 type == openvdb::FloatGrid::gridType() + "_HalfFloat";
+            if (name == floatGrid || unique == floatGrid) {
+                if (!isFloat) {
+                    fail("grid '" + name + "': expected a float grid, found " + type);
+                }
+            }
+            in_.seekg(gridPos);
+            grid(name, isFloat && !instance, type != openvdb::FloatGrid::gridType(), endPos);
+            in_.seekg(endPos);
+        }
+    }
+
+private:
+    [[noreturn]] void fail(const std::string& what) const {
+        throw Error(file_.string() + ": cannot read OpenVDB file: " + what);
+    }
+
+    template <class T>
+    T read(const std::string& where) {
+        T value{};
+        if (!in_.read(reinterpret_cast<char*>(&value), sizeof value)) {
+            fail("truncated in " + where);
+        }
+        return value;
+    }
+
+    std::uint64_t left() {
+        const std::int64_t at = in_.tellg();
+        return at >= 0 && std::uint64_t(at) <= size_ ? size_ - std::uint64_t(at) : 0;
+    }
+
+    /// A length-prefixed string, as openvdb::readString reads it.
+    std::string string(const std::string& what) {
+        const auto n = read<std::uint32_t>(what);
+        if (n > left()) {
+            fail(what + ": a string of " + std::to_string(n) + " bytes, but only " +
+                 std::to_string(left()) + " are left in the file");
+        }
+        std::string s(n, '\0');
+        if (n > 0 && !in_.read(s.data(), n)) {
+            fail("truncated in " + what);
+        }
+        return s;
+    }
+
+    /// A MetaMap: count, then name, type name and sized value each.
+    void metadata(const std::string& where) {
+        const auto count = read<std::uint32_t>(where);
+        // Each entry takes at least its three 4-byte sizes.
+        if (count > left() / 12) {
+            fail(where + ": " + std::to_string(count) + " entries, more than the file holds");
+        }
+        for (std::uint32_t i = 0; i < count; ++i) {
+            const std::string name = string(where);
+            const std::string type = string(where);
+            const auto bytes = read<std::uint32_t>(where);
+            if (bytes > left()) {
+                fail(where + ": '" + name + "' has " + std::to_string(bytes) + " bytes, but only " +
+                     std::to_string(left()) + " are left in the file");
+            }
+            const std::int64_t start = in_.tellg();
+            if (type == openvdb::io::DelayedLoadMetadata::staticTypeName()) {
+                delayedLoad(where, bytes);
+            } else if (openvdb::Metadata::isRegisteredType(type)) {
+                // A fixed-size type (size() > 0 when empty) reads its own size whatever the
+                // file says: the two must agree, or OpenVDB's reading and this walk part ways.
+                const auto fixed = openvdb::Metadata::createMetadata(type)->size();
+                if (fixed > 0 && bytes != fixed) {
+                    fail(where + ": '" + name + "' of type " + type + " has " +
+                         std::to_string(bytes) + " bytes, expected " + std::to_string(fixed));
+                }
+            }
+            in_.seekg(start + bytes);
+        }
+    }
+
+    /// The value of OpenVDB's `file_delayed_load` metadata (io/DelayedLoadMetadata.cc): a
+    /// leaf count that sizes two arrays, each stored raw or as a sized compressed block.
+    void delayedLoad(const std::string& where, std::uint32_t bytes) {
+        if (bytes == 0) {
+            return;
+        }
+        const std::string what = where + ": file_delayed_load";
+        const auto count = read<std::uint32_t>(what);
+        // One entry per leaf node, and each leaf stores at least its 64-byte value mask.
+        if (count > size_ / 64) {
+            fail(what + ": " + std::to_string(count) + " leaf nodes, more than the file holds");
+        }
+        std::uint64_t used = 8;
+        const auto masks = read<std::uint32_t>(what);
+        used += masks > 0 ? masks : count;
+        if (used + 4 > bytes) {
+            fail(what + ": needs more than its " + std::to_string(bytes) + " bytes");
+        }
+        in_.seekg(std::int64_t(used - 8), std::ios::cur);
+        const auto sizes = read<std::uint32_t>(what);
+        used += 4;
+        if (sizes != std::numeric_limits<std::uint32_t>::max()) {
+            used += sizes > 0 ? std::uint64_t(sizes) : 8 * std::uint64_t(count);
+        }
+        if (used > bytes) {
+            fail(what + ": needs more than its " + std::to_string(bytes) + " bytes");
+        }
+    }
+
+    /// A grid at its gridPos: compression flags, metadata, transform, then (for a float tree
+    /// that is not an instance) the root node's counts.
+    void grid(const std::string& name, bool floatTree, bool half, std::int64_t endPos) {
+        const std::string where = "grid '" + name + "'";
+        (void)read<std::uint32_t>(where + "'s compression");
+        metadata(where + "'s metadata");
+        const std::string map = string(where + "'s transform");
+        if (!openvdb::math::MapRegistry::isRegistered(map)) {
+            fail(where + ": unknown transform '" + map + "'");
+        }
+        // The maps are of fixed size: OpenVDB reads them here as it will.
+        openvdb::io::setVersion(in_, openvdb::VersionId(library_.first, library_.second), version_);
+        openvdb::math::MapRegistry::createMap(map)->read(in_);
+        if (!in_) {
+            fail("truncated in " + where + "'s transform");
+        }
+        if (!floatTree) {
+            return;
+        }
+        (void)read<std::int32_t>(where + "'s tree");  // buffer count
+        in_.seekg(half ? 2 : 4, std::ios::cur);       // the background value
+        const auto tiles = read<std::uint32_t>(where + "'s root node");
+        const auto children = read<std::uint32_t>(where + "'s root node");
+        // A tile is its origin, value and active flag; a child at least its origin and the
+        // two 4096-byte masks of a 32^3 internal node.
+        const std::uint64_t need = std::uint64_t(tiles) * (12 + (half ? 2 : 4) + 1) +
+                                   std::uint64_t(children) * (12 + 2 * 4096);
+        const std::int64_t at = in_.tellg();
+        if (at < 0 || at > endPos || need > std::uint64_t(endPos - at)) {
+            fail(where + ": a root node of " + std::to_string(tiles) + " tiles and " +
+                 std::to_string(children) + " children needs at least " + std::to_string(need) +
+                 " bytes, more than the grid's");
+        }
+    }
+
+    fs::path file_;
+    std::ifstream in_;
+    std::uint64_t size_ = 0;
+    std::uint32_t version_ = 0;
+    std::pair<std::uint32_t, std::uint32_t> library_{0, 0};
+};
+
+}  // namespace
 
 void initialize() {
     static std::once_flag once;
@@ -23,6 +248,7 @@ openvdb::FloatGrid::Ptr readFloatGrid(const fs::path& file,
     if (!fs::exists(file)) {
         throw Error(file.string() + ": no such file" + (hint.empty() ? "" : " (" + hint + ")"));
     }
+    VdbScan(file).run(name);
     openvdb::GridBase::Ptr base;
     std::string names;
     try {
@@ -35,7 +261,8 @@ openvdb::FloatGrid::Ptr readFloatGrid(const fs::path& file,
             base = f.readGrid(name);
         }
         f.close();
-    } catch (const openvdb::Exception& e) {
+    } catch (const std::exception& e) {
+        // openvdb::Exception, and what the streams and allocations below it throw.
         throw Error(file.string() + ": cannot read OpenVDB file: " + e.what());
     }
     if (!base) {
@@ -74,6 +301,7 @@ fs::path findGridFile(const fs::path& path, const std::string& name, const std::
     std::sort(files.begin(), files.end());
     for (const auto& f : files) {
         try {
+            VdbScan(f).run("");
             openvdb::io::File file(f.string());
             file.open(false);
             const bool has = file.hasGrid(name);
@@ -81,8 +309,9 @@ fs::path findGridFile(const fs::path& path, const std::string& name, const std::
             if (has) {
                 return f;
             }
-        } catch (const openvdb::Exception&) {
-            // Not a readable .vdb: the next one may hold the grid.
+        } catch (const std::exception&) {
+            // Not a readable .vdb (an Error of the scan, or OpenVDB's): the next one may hold
+            // the grid.
         }
     }
     throw Error(path.string() + ": no .vdb file holds a grid '" + name + "'" +
