@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <exception>
 #include <filesystem>
 #include <string>
 #include <unistd.h>
@@ -42,5 +43,14 @@ public:
 private:
     std::filesystem::path path_;
 };
+
+/// Called with each expected rejection: prints it when SPINDRIFT_FUZZ_VERBOSE is set, to see
+/// why a seed or crasher is refused (`SPINDRIFT_FUZZ_VERBOSE=1 fuzz_ply file`).
+inline void rejected(const std::exception& e) {
+    static const bool verbose = std::getenv("SPINDRIFT_FUZZ_VERBOSE") != nullptr;
+    if (verbose) {
+        std::fprintf(stderr, "rejected: %s\n", e.what());
+    }
+}
 
 }  // namespace spindrift::fuzz

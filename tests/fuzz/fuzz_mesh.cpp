@@ -27,7 +27,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         (void)mesh.area();
         (void)mesh.volume();
         (void)mesh.isClosedManifold();
-    } catch (const spindrift::Error&) {
+    } catch (const spindrift::Error& e) {
+        spindrift::fuzz::rejected(e);
     }
     return 0;
 }

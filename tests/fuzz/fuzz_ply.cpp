@@ -29,18 +29,21 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     (void)PlyReader::canRead(file.path());
     try {
         (void)PlyReader::hasVertexAttributes(file.path());
-    } catch (const spindrift::Error&) {
+    } catch (const spindrift::Error& e) {
+        spindrift::fuzz::rejected(e);
     }
     try {
         // read() checks the mesh itself.
         measure(PlyReader::read(file.path()));
-    } catch (const spindrift::Error&) {
+    } catch (const spindrift::Error& e) {
+        spindrift::fuzz::rejected(e);
     }
     try {
         const TriangleMesh mesh = PlyReader::readAny(file.path());
         mesh.checkConsistent(file.path().string());
         measure(mesh);
-    } catch (const spindrift::Error&) {
+    } catch (const spindrift::Error& e) {
+        spindrift::fuzz::rejected(e);
     }
     return 0;
 }

@@ -16,7 +16,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
             spindrift::vdb::readFloatGrid(file.path(), "surface", "run sphSurface");
         // What the renderer does first with the grid it was given.
         (void)spindrift::vdb::activeWorldBounds(*grid);
-    } catch (const spindrift::Error&) {
+    } catch (const spindrift::Error& e) {
+        spindrift::fuzz::rejected(e);
     }
     return 0;
 }

@@ -4,7 +4,8 @@
 #   tests/fuzz/run.sh BUILD_DIR SECONDS
 # Each corpus is seeded from tests/data/<kind> (dictionaries, fields, options, ply, vdb;
 # fuzz_mesh from mesh and ply, each file behind the byte that picks its format). Corpora
-# grow in BUILD_DIR/fuzz-corpus/<target>. FUZZ_TARGETS="fuzz_ply fuzz_vdb" runs only those.
+# grow in BUILD_DIR/fuzz-corpus/<target>. FUZZ_TARGETS="fuzz_ply fuzz_vdb" runs only those;
+# FUZZ_FLAGS adds libFuzzer options.
 set -eu
 if [ $# -ne 2 ]; then
     echo "usage: $0 BUILD_DIR SECONDS" >&2
@@ -54,8 +55,11 @@ for target in ${FUZZ_TARGETS:-fuzz_dictionary fuzz_field fuzz_options fuzz_ply f
     done
     echo "run.sh: $target for ${seconds}s, corpus $corpus, crashes to $crashes"
     # -rss_limit_mb: the readers bound their memory, so exceeding 2 GB is a finding.
+    # FUZZ_FLAGS adds libFuzzer options, e.g. "-fork=1 -ignore_crashes=1" to go on past a
+    # finding (in a child process) and collect them all.
+    # shellcheck disable=SC2086
     if ! "$exe" -max_total_time="$seconds" -max_len="$max_len" -timeout=10 -rss_limit_mb=2048 \
-            -artifact_prefix="$crashes/" -print_final_stats=1 "$corpus"; then
+            -artifact_prefix="$crashes/" -print_final_stats=1 ${FUZZ_FLAGS:-} "$corpus"; then
         echo "run.sh: $target found a failing input; see $crashes" >&2
         status=1
     fi
