@@ -196,9 +196,9 @@ private:
     /// that is not an instance) the root node's counts.
     void grid(const std::string& name, bool floatTree, bool half, std::int64_t endPos) {
         const std::string where = "grid '" + name + "'";
-        (void)read<std::uint32_t>(where + "'s compression");
-        metadata(where + "'s metadata");
-        const std::string map = string(where + "'s transform");
+        (void)read<std::uint32_t>("the compression flags of " + where);
+        metadata("the metadata of " + where);
+        const std::string map = string("the transform of " + where);
         if (!openvdb::math::MapRegistry::isRegistered(map)) {
             fail(where + ": unknown transform '" + map + "'");
         }
@@ -206,15 +206,15 @@ private:
         openvdb::io::setVersion(in_, openvdb::VersionId(library_.first, library_.second), version_);
         openvdb::math::MapRegistry::createMap(map)->read(in_);
         if (!in_) {
-            fail("truncated in " + where + "'s transform");
+            fail("truncated in the transform of " + where);
         }
         if (!floatTree) {
             return;
         }
-        (void)read<std::int32_t>(where + "'s tree");  // buffer count
-        in_.seekg(half ? 2 : 4, std::ios::cur);       // the background value
-        const auto tiles = read<std::uint32_t>(where + "'s root node");
-        const auto children = read<std::uint32_t>(where + "'s root node");
+        (void)read<std::int32_t>("the tree of " + where);  // buffer count
+        in_.seekg(half ? 2 : 4, std::ios::cur);            // the background value
+        const auto tiles = read<std::uint32_t>("the root node of " + where);
+        const auto children = read<std::uint32_t>("the root node of " + where);
         // A tile is its origin, value and active flag; a child at least its origin and the
         // two 4096-byte masks of a 32^3 internal node.
         const std::uint64_t need = std::uint64_t(tiles) * (12 + (half ? 2 : 4) + 1) +

@@ -312,6 +312,10 @@ std::size_t unpackFaces(const Layout& layout,
         if (at + 4 * corners > size) {
             return 0;
         }
+        if (corners < 3) {
+            at += 4 * corners;  // a point or an edge: bounds nothing (and an empty poly's
+            continue;           // data() may be null, which memcpy must not be given)
+        }
         poly.resize(corners);
         std::memcpy(poly.data(), data + at, 4 * corners);
         at += 4 * corners;
@@ -388,9 +392,10 @@ private:
         }
         listLimit_ = bytesLeft();
         if (e.count > listLimit_ / itemBytes) {
-            fail("truncated data: element '" + e.name + "' of " + std::to_string(e.count) +
-                 " items needs at least " + std::to_string(itemBytes) + " bytes each, but only " +
-                 std::to_string(listLimit_) + " are left");
+            fail("truncated data: element '" + e.name + "' has " + std::to_string(e.count) +
+                 " items of at least " + std::to_string(itemBytes) +
+                 (itemBytes == 1 ? " byte" : " bytes") + ", but only " +
+                 std::to_string(listLimit_) + " bytes are left");
         }
     }
 

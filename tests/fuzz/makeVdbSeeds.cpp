@@ -1,5 +1,6 @@
 // Writes the seed .vdb files of tests/data/vdb/valid (kept in git; rerun only to change them):
-//   g++ -std=c++20 tests/data/vdb/makeSeeds.cpp -lopenvdb -ltbb -lImath-3_1 && ./a.out tests/data/vdb/valid
+//   g++ -std=c++20 tests/fuzz/makeVdbSeeds.cpp -lopenvdb -ltbb -lImath-3_1 && ./a.out
+//   tests/data/vdb/valid
 #include <openvdb/openvdb.h>
 #include <openvdb/tools/LevelSetSphere.h>
 int main(int, char** argv) {
