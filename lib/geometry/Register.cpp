@@ -4,6 +4,7 @@
 #include "geometry/Cylinder.h"
 #include "geometry/HalfSpace.h"
 #include "geometry/InvertedShape.h"
+#include "geometry/MeshHoles.h"
 #include "geometry/MeshShape.h"
 #include "geometry/ShapeFactory.h"
 #include "geometry/Sphere.h"
@@ -13,6 +14,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <sstream>
 
 namespace spindrift::geometry {
 
@@ -148,6 +150,25 @@ void registerShapes(ShapeRegistry& r) {
         }
         const double voxel =
             d.getCheckOrDefault<double>("voxelSize", ctx.voxelSize, positive, "a positive size");
+        if (const MeshHoles holes = findHoles(mesh); !holes.closed()) {
+            const std::string what =
+                file.string() + ": the mesh is not closed: " + holes.describe();
+            if (!ctx.wall) {
+                throw Error::at(d.location("file"), d.scopedKey("file"),
+                                what +
+                                    "; a fluid region must be a closed surface (close it in "
+                                    "the modeller)");
+            }
+            if (ctx.warnings) {
+                std::ostringstream voxelText;
+                voxelText << voxel;
+                ctx.warnings->push_back(
+                    d.scopedKey("file") + ": " + what + ": holes narrower than a voxel (" +
+                    voxelText.str() +
+                    " m) are closed, wider ones let fluid through (close them, unless the wall "
+                    "is meant to be a sheet, such as a ramp)");
+            }
+        }
         return std::make_unique<MeshShape>(std::move(mesh), voxel, ctx.bandWidth, ctx.seed);
     });
     r.add("union", [](const Dictionary& d, const ShapeContext& ctx) {

@@ -177,6 +177,8 @@ SampleScene::SampleScene(const Dictionary& d,
             }
         }
         ShapeContext ctx{caseDir, meshVoxel, (deepest + 2) * s, seed_};
+        ctx.wall = true;
+        ctx.warnings = &readWarnings_;
         for (const std::string& name : list->keys()) {
             if (!list->isDict(name)) {
                 throw Error::at(list->location(name), list->scopedKey(name),
@@ -264,6 +266,9 @@ SampleScene::~SampleScene() = default;
 
 SampleResult SampleScene::sample(Log& log) const {
     SampleResult out;
+    for (const std::string& w : readWarnings_) {
+        log.warning(w);
+    }
     const double s = lattice_.spacing();
     std::vector<Vec3d> allBoundary;
     std::vector<const Shape*> solids;

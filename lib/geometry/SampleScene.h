@@ -106,6 +106,7 @@ private:
     std::vector<Phase> phases_;
     std::vector<FluidRegion> regions_;
     std::vector<Boundary> boundaries_;
+    std::vector<std::string> readWarnings_;  ///< found while reading, logged by sample()
 };
 
 }  // namespace spindrift::geometry

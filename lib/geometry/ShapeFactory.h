@@ -18,6 +18,10 @@ struct ShapeContext {
     double voxelSize = 0.01;              ///< default mesh distance-grid voxel (m)
     double bandWidth = 0.05;              ///< default mesh distance band each side (m)
     std::uint64_t seed = 1;               ///< Poisson disk sampling of meshes
+    /// A wall's shape (an open mesh is then a warning; in a fluid region, an error).
+    bool wall = false;
+    /// Where warnings found while building go, to be logged by the caller; none: dropped.
+    std::vector<std::string>* warnings = nullptr;
 };
 
 /// Shape types by keyword (`type box;`), filled by registerShapes() in Register.cpp.

@@ -46,13 +46,13 @@ TANKS = {
 }
 
 
-def cube_stl(lo, hi):
-    """An ascii STL of the closed, outward-oriented box [lo, hi]^3."""
+def cube_stl(lo, hi, open_top=False):
+    """An ascii STL of the outward-oriented box [lo, hi]^3, closed or without its top."""
     corners = [(x, y, z) for x in (lo, hi) for y in (lo, hi) for z in (lo, hi)]
-    # Each face as two triangles, counter-clockwise seen from outside.
-    faces = [(0, 1, 3, 2), (4, 6, 7, 5), (0, 4, 5, 1), (2, 3, 7, 6), (0, 2, 6, 4), (1, 5, 7, 3)]
+    # Each face as two triangles, counter-clockwise seen from outside; the top (y = hi) last.
+    faces = [(0, 1, 3, 2), (4, 6, 7, 5), (0, 4, 5, 1), (0, 2, 6, 4), (1, 5, 7, 3), (2, 3, 7, 6)]
     lines = ["solid tank"]
-    for a, b, c, d in faces:
+    for a, b, c, d in faces[:5] if open_top else faces:
         for tri in ((a, b, c), (a, c, d)):
             lines.append("facet normal 0 0 0\nouter loop")
             for v in tri:
@@ -195,6 +195,31 @@ def main():
         check(p.returncode == 1 and len(errors) == 1 and m is not None
               and int(m.group(1)) > 0.05 * int(m.group(2)),
               "a jet through a thin wall: the leak is a blow-up, one error line", p.stderr[-2000:])
+
+        # An open mesh: as a wall (a tank without its lid) one warning names the hole, before
+        # anything else (here the lidless tank has no inside, and sampling then fails); as a
+        # fluid region it is an error naming the file, since its inside is undefined.
+        root = os.path.join(work, "openMesh")
+        make_case(root, source, MESH, filled_region(BOX), "DFSPH", 0.1)
+        with open(os.path.join(root, "constant", "geometry", "tank.stl"), "w") as f:
+            f.write(cube_stl(0.0, 0.6, open_top=True))
+        s = run(bindir, "sphSample", root)
+        warned = [l for l in s.stderr.splitlines() if "warning" in l]
+        check(len(warned) == 1 and re.search(
+            r"boundaries/tank/file: .*tank.stl: the mesh is not closed: 1 hole \(4 boundary "
+            r"edges\), the largest 0.6 m across around \(0.3 0.6 0.3\)", warned[0]) is not None,
+            "an open mesh as a wall: one warning naming its hole", s.stderr)
+        path = os.path.join(root, "system", "sampleDict")
+        text = re.sub(r"fluid \{ water \{ .* phase water;",
+                      'fluid { water { type mesh; file "constant/geometry/tank.stl"; phase water;',
+                      open(path).read())
+        with open(path, "w") as f:
+            f.write(text)
+        s = run(bindir, "sphSample", root)
+        check(s.returncode == 1 and re.search(
+            r"sampleDict:\d+: fluid/water/file: .*tank.stl: the mesh is not closed: 1 hole.*a "
+            r"fluid region must be a closed surface", s.stderr) is not None,
+            "an open mesh as a fluid region: an error naming the file", s.stderr)
 
         # An explicit gap of half a spacing keeps the crowded layer: sphSample says so.
         root = os.path.join(work, "crowded")
