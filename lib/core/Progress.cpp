@@ -29,6 +29,15 @@ Progress::Progress(
     , start_(clock_()) {}
 
 Progress::~Progress() {
+    if (std::uncaught_exceptions() > uncaught_) {
+        std::lock_guard lock(mutex_);
+        if (!finished_ && terminal_ && lastDraw_ > -1e30) {
+            out_ << '\n';
+            out_.flush();
+        }
+        finished_ = true;
+        return;
+    }
     finish();
 }
 

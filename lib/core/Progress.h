@@ -2,6 +2,7 @@
 
 #include <atomic>
 #include <cstdint>
+#include <exception>
 #include <functional>
 #include <iostream>
 #include <mutex>
@@ -35,7 +36,8 @@ public:
              std::ostream& out,
              bool terminal,
              Clock clock = steadyClock());
-    /// Calls finish().
+    /// Calls finish(), unless an exception is unwinding the stack: the work did not finish,
+    /// so nothing claims 100% before the error line (a drawn bar's line is ended).
     ~Progress();
     Progress(const Progress&) = delete;
     Progress& operator=(const Progress&) = delete;
@@ -67,6 +69,7 @@ private:
     int lastDecile_ = 0;       ///< log mode: the last 10% step reported
     double lastDraw_ = -1e30;  ///< terminal mode: when the bar was last drawn
     bool finished_ = false;
+    int uncaught_ = std::uncaught_exceptions();  ///< at construction: unwinding when more
 };
 
 }  // namespace spindrift

@@ -37,6 +37,24 @@ TEST(Progress, LogModeWritesALineEveryTenPercent) {
     EXPECT_EQ(l[9], "sphSurface: 100% (100/100), 10.0 s elapsed");
 }
 
+TEST(Progress, AnErrorThatEndsTheLoopClaimsNo100Percent) {
+    // sphSurface printed "100% (1/1)" just before the error that stopped its first time.
+    std::ostringstream log, bar;
+    double now = 0.0;
+    try {
+        Progress quiet("sphSurface", 4, log, false, [&] { return now; });
+        Progress drawn("sphSurface", 4, bar, true, [&] { return now; });
+        now += 1.0;
+        quiet.advance();
+        drawn.advance();
+        throw std::runtime_error("cubeSize: too small");
+    } catch (const std::runtime_error&) {
+    }
+    EXPECT_EQ(log.str(), "sphSurface: 20% (1/4), 1.0 s elapsed, ETA 3.0 s\n");
+    EXPECT_EQ(bar.str().find("100%"), std::string::npos) << bar.str();
+    EXPECT_EQ(bar.str().back(), '\n');  // the error line starts a line of its own
+}
+
 TEST(Progress, EtaExtrapolatesTheRateSoFar) {
     std::ostringstream out;
     double now = 0.0;
