@@ -433,6 +433,9 @@ private:
         }
         const std::size_t n = scalarSize(type);  // the header parser checked the type
         unsigned char b[8];
+        if (n == 0 || n > sizeof b) {
+            fail("unknown type '" + type + "'");
+        }
         if (!in_.read(reinterpret_cast<char*>(b), static_cast<std::streamsize>(n))) {
             fail("truncated data");
         }

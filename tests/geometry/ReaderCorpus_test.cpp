@@ -38,6 +38,12 @@ std::vector<fs::path> files(const fs::path& dir) {
     return list;
 }
 
+/// A test name from a corpus file's name: "indexBeyondInt.ply" gives "indexBeyondInt" (the
+/// default names print the parameters' pointers, which change from build to build).
+std::string stem(const char* file) {
+    return fs::path(file).stem().string();
+}
+
 std::string errorOf(const std::function<void()>& f) {
     try {
         f();
@@ -141,7 +147,8 @@ INSTANTIATE_TEST_SUITE_P(
         Hostile{"directVertexCountWraps.ply", true,
                 "truncated data: expected 4611686018427387905 vertices of 3 floats"},
         Hostile{"directFaceCountWraps.ply", true,
-                "truncated data: expected 1418980313362273202 faces"}));
+                "truncated data: expected 1418980313362273202 faces"}),
+    [](const testing::TestParamInfo<Hostile>& info) { return stem(info.param.file); });
 
 TEST(ReaderCorpus, AnElementWithoutPropertiesIsNotLoopedOver) {
     // 10^18 faces of nothing used to be 10^18 turns of an empty loop.
@@ -191,7 +198,10 @@ INSTANTIATE_TEST_SUITE_P(
                   "73014452219 bytes, more than the grid's"},
         std::pair{"rootChildrenHuge.vdb",
                   "grid 'surface': a root node of 0 tiles and 4294967295 children needs at "
-                  "least 35235911688180 bytes, more than the grid's"}));
+                  "least 35235911688180 bytes, more than the grid's"}),
+    [](const testing::TestParamInfo<std::pair<const char*, const char*>>& info) {
+        return stem(info.param.first);
+    });
 
 TEST(ReaderCorpus, FindGridFileSkipsAHostileVdb) {
     spindrift::test::TestDir dir;
