@@ -2,13 +2,19 @@
 
 #include "core/AtomicDirectory.h"
 #include "core/EditDistance.h"
+#include "core/MemoryBudget.h"
 #include "core/Parallel.h"
 #include "core/PrintableText.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cctype>
 #include <cstdio>
+#include <cstdlib>
+#include <exception>
+#include <new>
 #include <sstream>
+#include <unistd.h>
 
 namespace spindrift {
 
@@ -280,6 +286,50 @@ void reportError(std::string_view application, std::string_view message) {
     std::cerr << printable(std::string(application) +
                            ": error: " + AtomicDirectory::spellTargets(message))
               << std::endl;
+}
+
+namespace {
+
+std::string& failingApplication() {
+    static std::string name = "spindrift";
+    return name;
+}
+
+/// std::terminate's handler: an exception that left a parallel loop (OpenMP cannot carry it
+/// to the thread that started the loop) or a noexcept function. One error line, as for
+/// any other failure, instead of "terminate called" and an abort's core dump.
+[[noreturn]] void reportEscapedException() {
+    static std::atomic_flag reporting = ATOMIC_FLAG_INIT;
+    if (reporting.test_and_set()) {
+        for (;;) {
+            pause();  // another thread is reporting, then ends the process
+        }
+    }
+    std::string message = "an unexpected failure (std::terminate)";
+    if (const std::exception_ptr e = std::current_exception()) {
+        try {
+            std::rethrow_exception(e);
+        } catch (const std::bad_alloc&) {
+            message = outOfMemoryMessage();
+        } catch (const std::exception& x) {
+            message = x.what();
+        } catch (...) {
+        }
+    }
+    reportError(failingApplication(), message);
+    std::_Exit(1);
+}
+
+}  // namespace
+
+std::string outOfMemoryMessage() {
+    return "out of memory (" + formatBytes(availableMemory()) +
+           " free now): the case needs more than this machine has";
+}
+
+void reportEscapedExceptions(std::string_view application) {
+    failingApplication() = std::string(application);
+    std::set_terminate(reportEscapedException);
 }
 
 }  // namespace spindrift

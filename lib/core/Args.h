@@ -157,11 +157,19 @@ private:
 /// (AtomicDirectory::spellTargets).
 void reportError(std::string_view application, std::string_view message);
 
+/// "out of memory (N GB free now): ...", the message of a std::bad_alloc.
+std::string outOfMemoryMessage();
+
+/// Makes std::terminate print `<application>: error: <what>` for the exception behind it
+/// (one thrown inside a parallel loop, where it cannot be caught) and exit with status 1.
+void reportEscapedExceptions(std::string_view application);
+
 /// Runs an application: parses `args` (printing the help and returning 0 for `-help`),
 /// calls `body()` (returning void or an exit status), and turns an Error or any other
 /// exception into `<application>: error: <message>` on stderr and exit status 1.
 template <class Body>
 int runApplication(Args& args, Body&& body) {
+    reportEscapedExceptions(args.application());
     try {
         if (!args.parse()) {
             return 0;
@@ -175,7 +183,7 @@ int runApplication(Args& args, Body&& body) {
     } catch (const Error& e) {
         reportError(args.application(), e.what());
     } catch (const std::bad_alloc&) {
-        reportError(args.application(), "out of memory");
+        reportError(args.application(), outOfMemoryMessage());
     } catch (const std::exception& e) {
         reportError(args.application(), e.what());
     }

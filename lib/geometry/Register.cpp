@@ -1,4 +1,6 @@
 #include "core/Error.h"
+#include "core/FormatNumber.h"
+#include "core/MemoryBudget.h"
 #include "geometry/Box.h"
 #include "geometry/CsgShape.h"
 #include "geometry/Cylinder.h"
@@ -150,6 +152,16 @@ void registerShapes(ShapeRegistry& r) {
         }
         const double voxel =
             d.getCheckOrDefault<double>("voxelSize", ctx.voxelSize, positive, "a positive size");
+        // The distance grid covers a band each side of the surface: area * 2 band / voxel^3.
+        const double voxels = mesh.area() * 2 * ctx.bandWidth / (voxel * voxel * voxel);
+        requireMemory({"voxels in the mesh's distance grid (voxel " + formatNumber("%g", voxel) +
+                           " m, band " + formatNumber("%g", ctx.bandWidth) + " m, area " +
+                           formatNumber("%g", mesh.area()) + " m^2)",
+                       voxels, voxels * 16},
+                      d.found("voxelSize") ? d.location("voxelSize") : d.location("file"),
+                      d.scopedKey(d.found("voxelSize") ? "voxelSize" : "file"),
+                      "use a larger voxelSize (by default meshVoxelSize, half the particle "
+                      "spacing)");
         if (const MeshHoles holes = findHoles(mesh); !holes.closed()) {
             const std::string what =
                 file.string() + ": the mesh is not closed: " + holes.describe();

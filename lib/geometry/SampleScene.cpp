@@ -1,6 +1,8 @@
 #include "geometry/SampleScene.h"
 
 #include "core/Error.h"
+#include "core/FormatNumber.h"
+#include "core/MemoryBudget.h"
 #include "geometry/MeshShape.h"
 #include "geometry/ShapeFactory.h"
 #include "geometry/TransformedShape.h"
@@ -123,6 +125,10 @@ std::shared_ptr<const OceanWaves> readOcean(const Dictionary& d,
     }
     s.resolution = d.getCheckOrDefault<int>(
         "resolution", n, [](int r) { return r >= 4 && r % 2 == 0; }, "an even number >= 4");
+    // The spectrum, the height and the two displacements and slopes as complex grids.
+    const double cells = double(s.resolution) * double(s.resolution);
+    requireMemory({"cells in each of the ocean's grids", cells, cells * 8 * 16},
+                  d.location("resolution"), d.scopedKey("resolution"), "use a smaller resolution");
     d.reportUnused();
     return std::make_shared<OceanWaves>(s);
 }
@@ -260,6 +266,70 @@ SampleScene::SampleScene(const Dictionary& d,
         regions_.push_back(std::move(region));
     }
     d.reportUnused();
+    checkMemory(d);
+}
+
+namespace {
+
+// Peak bytes per particle while sampling: a boundary particle's position, normal, volume and
+// layer, its copy in the clearance test's grid and the writer's float copies; a fluid
+// particle's lattice point, its per-layer copy, velocity, id, phase and region.
+constexpr double bytesPerBoundaryParticle = 160;
+constexpr double bytesPerFluidParticle = 128;
+// An OpenVDB float voxel with its share of the leaf masks and the level set's build.
+constexpr double bytesPerDistanceVoxel = 16;
+
+BoundingBox overlap(const BoundingBox& a, const BoundingBox& b) {
+    return BoundingBox(a.lo.cwiseMax(b.lo), a.hi.cwiseMin(b.hi));
+}
+
+double boxArea(const BoundingBox& b) {
+    const Vec3d e = b.size();
+    return 2 * (e.x() * e.y() + e.y() * e.z() + e.z() * e.x());
+}
+
+}  // namespace
+
+void SampleScene::checkMemory(const Dictionary& d) const {
+    const double s = lattice_.spacing();
+    // Each term is checked alone first, the fluid first, so that the message names the key
+    // behind it; then their sum, which sample() holds at once.
+    MemoryEstimate total{"particles and distance-grid voxels", 0, 0};
+    double fluid = 0;
+    for (const FluidRegion& r : regions_) {
+        const BoundingBox box = overlap(r.shape->bounds(), domain_);
+        fluid += box.empty() ? 0.0 : box.volume() / lattice_.particleVolume();
+    }
+    requireMemory({"fluid particles at spacing " + formatNumber("%g", s) + " m", fluid,
+                   fluid * bytesPerFluidParticle},
+                  d.location("particleSpacing"), "particleSpacing",
+                  "use a larger particleSpacing or smaller regions");
+    total.count = fluid;
+    total.bytes = fluid * bytesPerFluidParticle;
+    for (const Boundary& b : boundaries_) {
+        // The walls' layers over the faces of the shape's box within the sampled clip: exact
+        // for a box tank, within a factor of two for curved walls.
+        const BoundingBox box = overlap(b.shape->bounds(), domain_.padded((b.layers + 1) * s));
+        const double area = box.empty() ? 0.0 : boxArea(box);
+        const double particles = area * b.layers / (s * s);
+        const double voxels = area * 2 * (b.layers + 2) * s / std::pow(distanceVoxel_, 3);
+        const std::string key = d.subDict("boundaries").subDict(b.name).scope();
+        requireMemory({"boundary particles in " + std::to_string(b.layers) + " layers", particles,
+                       particles * bytesPerBoundaryParticle},
+                      d.subDict("boundaries").location(b.name), key,
+                      "use fewer layers (boundaryLayers) or a larger particleSpacing");
+        requireMemory(
+            {"voxels in the distance grid of voxel " + formatNumber("%g", distanceVoxel_) + " m",
+             voxels, voxels * bytesPerDistanceVoxel},
+            d.found("distanceVoxelSize") ? d.location("distanceVoxelSize")
+                                         : d.location("particleSpacing"),
+            d.found("distanceVoxelSize") ? "distanceVoxelSize" : "particleSpacing",
+            "use a larger distanceVoxelSize (by default the particleSpacing)");
+        total.count += particles + voxels;
+        total.bytes += particles * bytesPerBoundaryParticle + voxels * bytesPerDistanceVoxel;
+    }
+    requireMemory(total, d.location("particleSpacing"), "particleSpacing",
+                  "use a larger particleSpacing, fewer boundary layers or smaller regions");
 }
 
 SampleScene::~SampleScene() = default;

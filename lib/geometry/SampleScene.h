@@ -95,6 +95,10 @@ private:
         Dictionary motionDict;
     };
 
+    /// Refuses, naming the key, a scene whose particles or distance grids cannot fit in the
+    /// memory free now (core/MemoryBudget.h), before sample() allocates any of them.
+    void checkMemory(const Dictionary& sampleDict) const;
+
     Lattice lattice_{Lattice::Type::cubic, 1.0, Vec3d::Zero()};
     bool sharedLattice_ = false;
     double jitter_ = 0;

@@ -3,6 +3,7 @@
 #include "core/Dictionary.h"
 #include "core/EditDistance.h"
 #include "core/Error.h"
+#include "core/MemoryBudget.h"
 #include "render/ColorMap.h"
 
 #include <Eigen/Geometry>
@@ -93,6 +94,11 @@ std::pair<int, int> resolution(const Dictionary& d,
                 "expected (width height) in pixels, 1 to 32768, found " + std::to_string(r.size()) +
                     " values");
     }
+    // The image's colour and alpha, the depth and thickness buffers of the screen-space
+    // layer, and the 16-bit PNG or EXR copy written out: about 40 bytes a pixel.
+    const double pixels = double(r[0]) * double(r[1]);
+    requireMemory({"pixels", pixels, pixels * 40.0}, d.location(key), d.scopedKey(key),
+                  "render at a smaller resolution");
     return {r[0], r[1]};
 }
 

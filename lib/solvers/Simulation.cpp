@@ -4,6 +4,7 @@
 #include "core/Error.h"
 #include "core/FieldIO.h"
 #include "core/FormatNumber.h"
+#include "core/MemoryBudget.h"
 #include "core/Parallel.h"
 #include "core/Progress.h"
 #include "core/Stopwatch.h"
@@ -160,6 +161,27 @@ double blowUpSpeed(const FluidSystem& system,
 
 // The start folder controlDict chooses among the times with fluid particles (its name into
 // `name`) and the restart state written there.
+/// The neighbour pairs the solvers sum over each step and cache (DFSPH and IISPH keep
+/// m grad W_ij, ISPH a matrix entry, per pair): a support far above the spacing makes
+/// every particle a neighbour of every other, quadratic in memory and time.
+void requireNeighbourMemory(const Dictionary& schemes,
+                            double support,
+                            double volume,
+                            std::size_t fluid,
+                            std::size_t boundary) {
+    const double ball = 4.0 / 3.0 * 3.14159265358979 * support * support * support / volume;
+    const double perParticle = std::min(ball, double(fluid + boundary));
+    const double pairs = double(fluid) * perParticle;
+    const char* key = schemes.found("support") ? "support" : schemes.found("h") ? "h" : "";
+    requireMemory({"neighbour pairs (" + formatNumber("%.3g", perParticle) +
+                       " per fluid particle at support " + formatNumber("%g", support) + " m)",
+                   pairs, pairs * 16.0},
+                  *key ? schemes.location(key) : schemes.location(),
+                  *key ? schemes.scopedKey(key) : "",
+                  "a support of 2 to 3 particle spacings gives the 30 to 100 neighbours SPH "
+                  "needs (by default 2 spacings)");
+}
+
 StartState selectStart(const Case& c, RunControl& control, std::string& name) {
     std::vector<std::string> names;
     std::vector<double> values;
@@ -215,9 +237,12 @@ void Simulation::readCase(const models::FluidModelRegistry* models) {
     fs.restDensity = one.rho0;
     fs.mass = one.rho0 * volume;
     fs.nu = one.nu;
+    sph::Kernel kernel = sph::makeKernel(schemes, Real(spacing));
+    requireNeighbourMemory(schemes, double(sph::support(kernel)), volume, fluid.size(),
+                           walls.particles.size());
     system_ = std::make_unique<FluidSystem>(std::move(fluid), std::move(walls.particles),
-                                            sph::makeKernel(schemes, Real(spacing)), searchSettings,
-                                            fs, std::move(walls.motions));
+                                            std::move(kernel), searchSettings, fs,
+                                            std::move(walls.motions));
     addModels(schemes, models);
     solver_ = pressureSolvers().create(solution.subDict("pressureSolver"), *system_);
     const Dictionary* ts = solution.findDict("timeStep");

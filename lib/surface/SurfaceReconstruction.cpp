@@ -2,7 +2,9 @@
 
 #include "core/Dictionary.h"
 #include "core/Error.h"
+#include "core/FormatNumber.h"
 #include "core/Log.h"
+#include "core/MemoryBudget.h"
 #include "core/Stopwatch.h"
 #include "surface/MarchingCubes.h"
 
@@ -17,6 +19,7 @@ namespace {
 // The largest block grid we lay out: 2^26 blocks hold about 1 GB of per-block bookkeeping
 // (cell starts, coarse values, band indices, the dilation's masks).
 constexpr std::int64_t maxBlocks = std::int64_t{1} << 26;
+constexpr double bytesPerBlock = 16;
 
 auto positive = [](double v) { return v > 0; };
 
@@ -48,6 +51,8 @@ SurfaceSettings SurfaceSettings::read(const Dictionary& d) {
                                                           "a positive number of particle radii");
     s.field.cubeSize = d.getCheckOrDefault<double>("cubeSize", 0.5, positive,
                                                    "a positive number of particle radii");
+    s.cubeSizeWhere = d.found("cubeSize") ? d.location("cubeSize") : d.location();
+    s.cubeSizeKey = d.scopedKey("cubeSize");
     s.blockCells = d.getCheckOrDefault<int>(
         "blockCells", 4, [](int v) { return v >= 1 && v <= 16; },
         "a whole number of cells in 1..16");
@@ -182,6 +187,21 @@ void SurfaceReconstruction::run(const Real* x,
         }
         dims[a] = static_cast<int>(cells);
         blocks *= dims[a];
+    }
+    {
+        // Every block's bookkeeping, and (K+1)^3 floats in each block the band refines: about
+        // two layers of blocks over the faces of the particles' box for a body of fluid (a
+        // spray of droplets refines more, a few blocks per droplet).
+        const Vec3d e = box.size() + Vec3d::Constant(2 * margin);
+        const double faces = 2 * (e.x() * e.y() + e.y() * e.z() + e.z() * e.x());
+        const double allBlocks = (e / blockSize).array().ceil().prod();
+        const double refined = std::min(allBlocks, 2 * faces / (blockSize * blockSize));
+        requireMemory(
+            {"grid blocks of " + formatNumber("%g", blockSize) + " m (cubeSize " +
+                 formatNumber("%g", settings_.field.cubeSize) + " particle radii)",
+             allBlocks, allBlocks * bytesPerBlock + refined * std::pow(K + 1, 3) * sizeof(float)},
+            settings_.cubeSizeWhere, settings_.cubeSizeKey,
+            "raise cubeSize or blockCells, or clip with `bounds`");
     }
     if (blocks > maxBlocks) {
         throw Error("the particles span " + std::to_string(box.size().x()) + " x " +

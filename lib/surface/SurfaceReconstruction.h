@@ -1,5 +1,6 @@
 #pragma once
 
+#include "core/Error.h"
 #include "geometry/BoundingBox.h"
 #include "geometry/TriangleMesh.h"
 #include "surface/AttributeInterpolation.h"
@@ -48,6 +49,10 @@ struct SurfaceSettings {
     std::vector<std::string> attributes;
     bool defaultAttributes = true;
     bool writePly = true, writeObj = false, writeVdb = true;
+    /// Where cubeSize was read (or the dictionary, for the default): the key a grid too
+    /// large for memory is reported at.
+    SourceLocation cubeSizeWhere;
+    std::string cubeSizeKey = "cubeSize";
 
     /// Reads the table above, except `field` (see SurfaceReconstruction). Unknown keys are
     /// left for reportUnused().

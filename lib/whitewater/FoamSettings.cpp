@@ -1,6 +1,7 @@
 #include "whitewater/FoamSettings.h"
 
 #include "core/Error.h"
+#include "core/MemoryBudget.h"
 
 #include <cmath>
 #include <sstream>
@@ -113,6 +114,13 @@ FoamSettings FoamSettings::read(const Dictionary& d) {
     s.maxParticles = d.getCheckOrDefault<long>(
         "maxParticles", 10'000'000, [](long v) { return v >= 0 && v < (1L << 31); },
         "an integer in [0, 2^31)");
+    // The cap is what keeps a run within memory, so it must fit: a diffuse particle's 36
+    // bytes of fields, twice over while its arrays grow, and the step's emission and
+    // removal buffers beside them.
+    requireMemory({"diffuse particles at most (maxParticles)", double(s.maxParticles),
+                   double(s.maxParticles) * 96.0},
+                  d.found("maxParticles") ? d.location("maxParticles") : d.location(),
+                  d.scopedKey("maxParticles"), "lower maxParticles");
     s.budgetPolicy = d.getChoiceOrDefault<BudgetPolicy>(
         "budgetPolicy", BudgetPolicy::shortestLifetime,
         {{"shortestLifetime", BudgetPolicy::shortestLifetime}, {"oldest", BudgetPolicy::oldest}});

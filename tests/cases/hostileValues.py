@@ -66,12 +66,39 @@ CASES = [
     ("an unknown key in fluidProperties, for sphSample", "sphSample",
      "constant/fluidProperties", RHO0, "rho0 1000; density 1;",
      r"'density' is not a key of water"),
+    # Sizes past the free memory are refused with the estimate before anything is allocated
+    # (they used to grow until the kernel killed the process). Run with
+    # SPINDRIFT_MEMORY_LIMIT=4G, so that every machine with 4 GB free gives the same answer.
+    ("a spacing of 1e-6 m in the 4 m tank", "sphSample", "system/sampleDict",
+     r"^particleSpacing 0\.05;", "particleSpacing 1e-6;",
+     r"particleSpacing: this needs about \S+ fluid particles at spacing 1e-06 m \(\S+ bytes\), "
+     r"more than the 4 GB of memory free on this machine: use a larger particleSpacing"),
+    ("10^6 boundary layers", "sphSample", "system/sampleDict", r"^seed            1;",
+     "seed 1; boundaryLayers 1000000;",
+     r"boundaries/tank: this needs about \S+ boundary particles in 1000000 layers"),
+    ("a wall kernel support of 100 m", "sphSample", "system/sampleDict", r"^kernelSupport .*",
+     "kernelSupport 100;", r"boundaries/tank: this needs about \S+ boundary particles in 2000 "
+     r"layers"),
+    ("a kernel support of 100 m", "sphSolve", "system/sphSchemes", r"^// support  0\.1;.*",
+     "support 100;", r"support: this needs about \S+ neighbour pairs \(\S+ per fluid particle "
+     r"at support 100 m\) \(\S+ GB\), more than the 4 GB"),
+    ("a cube size of 0.001 radii", "sphSurface", "system/surfaceDict", r"^cubeSize .*",
+     "cubeSize 0.001;", r"cubeSize: this needs about \S+ grid blocks of \S+ m \(cubeSize 0.001 "
+     r"particle radii\)"),
+    ("an image of 16384^2 pixels", "sphRender", "system/renderDict",
+     r"^resolution      \(1280 720\);", "resolution (16384 16384);",
+     r"resolution: this needs about 2.7e\+08 pixels \(10.7 GB\), more than the 4 GB"),
+    ("a cap of 2e9 diffuse particles", "sphFoam", "system/foamDict", r"^maxParticles .*",
+     "maxParticles 2000000000;",
+     r"maxParticles: this needs about 2e\+09 diffuse particles at most \(maxParticles\) "
+     r"\(192 GB\)"),
 ]
 
 
 def run(case, app):
+    env = dict(os.environ, SPINDRIFT_MEMORY_LIMIT="4G")
     return subprocess.run([os.path.join(BIN, app), "-case", case, "-noBanner"],
-                          capture_output=True, text=True, timeout=120)
+                          capture_output=True, text=True, timeout=120, env=env)
 
 
 def main():
