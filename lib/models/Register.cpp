@@ -1,3 +1,4 @@
+#include "models/AkinciSurfaceTension.h"
 #include "models/FluidModel.h"
 #include "models/XsphFilter.h"
 
@@ -16,6 +17,8 @@ FluidModelRegistry& fluidModels() {
 
 void registerFluidModels(FluidModelRegistry& r) {
     r.add("xsph", [](const Dictionary& d) { return std::make_unique<XsphFilter>(d); });
+    r.add("akinci2013",
+          [](const Dictionary& d) { return std::make_unique<AkinciSurfaceTension>(d); });
 }
 
 }  // namespace spindrift::models

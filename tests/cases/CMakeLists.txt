@@ -173,6 +173,16 @@ if(TARGET sphSample AND TARGET sphSolve AND SPINDRIFT_PYTHON3)
   set_tests_properties(filledTank PROPERTIES TIMEOUT 180)
 endif()
 
+# Surface tension and adhesion (akinci2013, issue 17): a cube without gravity becomes a
+# sphere under every pressure solver (sphericity of sphSurface's mesh), and a drop on a
+# plate spreads wider as adhesion rises. About 75 s.
+if(TARGET sphSample AND TARGET sphSolve AND TARGET sphSurface AND SPINDRIFT_PYTHON3)
+  add_test(NAME surfaceTension
+           COMMAND ${SPINDRIFT_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/surfaceTension.py
+                   ${CMAKE_BINARY_DIR}/bin ${CMAKE_SOURCE_DIR})
+  set_tests_properties(surfaceTension PROPERTIES TIMEOUT 400)
+endif()
+
 # Writers and readers of one case at once (issue 16), each on a 1000-particle dam break:
 # - concurrentWriters: sphSolve with purgeWrite 2 writing every step while sphSurface,
 #   sphFoam, sphRender and sphToVTK loop over the case (no reader fails, no folder without

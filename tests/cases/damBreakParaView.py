@@ -18,10 +18,12 @@ import json
 import os
 import re
 import shutil
-import struct
 import subprocess
 import sys
 import tempfile
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from caseFiles import read_field  # noqa: E402
 
 SKIP = 77
 END_TIME = "0.16"  # the first written times with whitewater
@@ -32,28 +34,6 @@ def check(cond, what, detail=""):
     global failures
     print(("ok: " if cond else "FAIL: ") + what + ("" if cond else "\n" + detail))
     failures += 0 if cond else 1
-
-
-def read_field(path):
-    """A Spindrift/OpenFOAM field file: (class, flat list of values, components)."""
-    with open(path, "rb") as f:
-        data = f.read()
-    end = data.index(b"}") + 1
-    head = data[:end].decode()
-    cls = re.search(r"class\s+(\w+);", head).group(1)
-    binary = re.search(r"format\s+(\w+);", head).group(1) == "binary"
-    comps = 3 if cls == "vectorField" else 1
-    m = re.compile(rb"\s*(\d+)\s*\(").match(data, end)
-    n, body = int(m.group(1)), m.end()
-    if binary:
-        arch = re.search(r"scalar=(\d+)", head)
-        bits = int(arch.group(1)) if arch else 64
-        code = "i" if cls == "labelField" else ("f" if bits == 32 else "d")
-        values = list(struct.unpack_from("<%d%s" % (n * comps, code), data, body))
-    else:
-        text = data[body:data.rindex(b")")].decode().replace("(", " ").replace(")", " ")
-        values = [float(v) for v in text.split()]
-    return cls, values, comps
 
 
 def ply_vertex_count(path):

@@ -22,6 +22,7 @@ import sys
 import tempfile
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from caseFiles import swap_block  # noqa: E402
 from checklist import Checklist  # noqa: E402
 
 check = Checklist()
@@ -98,14 +99,8 @@ def make_case(root, source, tank, fluid, solver, end_time, **sampling):
         path = os.path.join(root, "system", "sphSolution")
         with open(path) as f:
             text = f.read()
-        start = text.index("pressureSolver")
-        depth, end = 0, text.index("{", start)
-        for end in range(end, len(text)):
-            depth += {"{": 1, "}": -1}.get(text[end], 0)
-            if depth == 0:
-                break
         with open(path, "w") as f:
-            f.write(text[:start] + "pressureSolver { type %s; }" % solver + text[end + 1:])
+            f.write(swap_block(text, "pressureSolver", "pressureSolver { type %s; }" % solver))
 
 
 def run(bindir, app, root):

@@ -14,10 +14,12 @@ import math
 import os
 import re
 import shutil
-import struct
 import subprocess
 import sys
 import tempfile
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from caseFiles import field_values  # noqa: E402
 
 BIN, SOURCE = os.path.abspath(sys.argv[1]), os.path.abspath(sys.argv[2])
 failures = []
@@ -50,32 +52,6 @@ def run_allrun(case):
             with open(os.path.join(case, log)) as f:
                 print("==", log, "==\n", f.read()[-2000:])
         sys.exit("Allrun failed with status %d" % p.returncode)
-
-
-def read_field(path):
-    """A Spindrift field file, ascii or binary: a list of numbers or of 3-tuples."""
-    with open(path, "rb") as f:
-        data = f.read()
-    head_end = data.index(b"}") + 1
-    head = data[:head_end].decode()
-    cls = re.search(r"class\s+(\w+);", head).group(1)
-    fmt = re.search(r"format\s+(\w+);", head).group(1)
-    m = re.compile(rb"\s*(?://[^\n]*\s*)*(\d+)\s*\(").match(data, head_end)
-    n, at = int(m.group(1)), m.end()
-    comp = 3 if cls == "vectorField" else 1
-    if fmt == "binary":
-        arch = re.search(r'arch\s+"([^"]+)"', head).group(1)
-        bits = int(re.search(r"%s=(\d+)" % ("label" if cls == "labelField" else "scalar"),
-                             arch).group(1))
-        code = {("labelField", 32): "i", ("labelField", 64): "q"}.get(
-            (cls, bits), "f" if bits == 32 else "d")
-        values = list(struct.unpack_from("<%d%s" % (n * comp, code), data, at))
-    else:
-        body = data[at:data.rindex(b")")].decode().replace("(", " ").replace(")", " ").split()
-        values = [int(v) if cls == "labelField" else float(v) for v in body]
-    if len(values) != n * comp:
-        sys.exit("%s: expected %d values, found %d" % (path, n * comp, len(values)))
-    return [tuple(values[3 * i:3 * i + 3]) for i in range(n)] if comp == 3 else values
 
 
 def set_entry(path, key, value):
@@ -177,11 +153,11 @@ def main():
         for name, (spray, foam, bubbles, total, made, removed, expired, outside,
                    budget) in rows:
             d = os.path.join(case, name, "whitewater")
-            x = read_field(os.path.join(d, "positions"))
-            u = read_field(os.path.join(d, "U"))
-            kind = read_field(os.path.join(d, "type"))
-            life = read_field(os.path.join(d, "lifetime"))
-            ident = read_field(os.path.join(d, "id"))
+            x = field_values(os.path.join(d, "positions"))
+            u = field_values(os.path.join(d, "U"))
+            kind = field_values(os.path.join(d, "type"))
+            life = field_values(os.path.join(d, "lifetime"))
+            ident = field_values(os.path.join(d, "id"))
             where = "at t = " + name
             if not (len(x) == len(u) == len(kind) == len(life) == len(ident) == total):
                 check(False, "field sizes equal foamInfo's total " + where,

@@ -1,5 +1,7 @@
 #include "models/XsphFilter.h"
 
+#include "LatticeBlock.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -7,35 +9,8 @@
 namespace spindrift::models {
 namespace {
 
-constexpr Real kRho0 = 1000;
-
-// A 7^3 lattice block of spacing d with its neighbour lists, and the view XSPH gets.
-struct Block {
-    static constexpr Real d = 0.1f;
-    sph::ParticleSet fluid{"fluid"};
-    sph::ParticleSet walls{"walls", sph::ParticleSet::Kind::boundary};
-    sph::Kernel kernel = sph::CubicSplineKernel(2 * d);
-    sph::NeighbourSearch search{2 * d};
-    std::vector<Real> rho;
-
-    Block() {
-        const int n = 7;
-        fluid.resize(static_cast<std::size_t>(n * n * n));
-        int q = 0;
-        for (int k = 0; k < n; ++k) {
-            for (int j = 0; j < n; ++j) {
-                for (int i = 0; i < n; ++i, ++q) {
-                    fluid.positions().set(q, Vec3(d * i, d * j, d * k));
-                }
-            }
-        }
-        fluid.addVector("U");
-        search.update(fluid.positions());
-        rho.assign(fluid.size(), kRho0);
-    }
-    FluidView view() const { return {fluid, walls, search, kernel, kRho0 * d * d * d, kRho0, d}; }
-    Index centre() const { return 3 + 7 * (3 + 7 * 3); }
-};
+using Block = test::LatticeBlock;
+using test::kRho0;
 
 TEST(XsphFilter, LeavesUniformAndLinearFlowsAlone) {
     Block b;

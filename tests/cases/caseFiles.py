@@ -1,0 +1,117 @@
+"""Reading and editing case files in the script tests: field files (ascii or binary, as
+sphSample and sphSolve write them), binary PLY meshes (sphSurface), dictionary blocks."""
+import math
+import re
+import struct
+
+
+def read_field(path):
+    """A Spindrift (OpenFOAM) field file, ascii or binary: (class, the values as one flat
+    list, components per value)."""
+    with open(path, "rb") as f:
+        data = f.read()
+    head_end = data.index(b"}") + 1
+    head = data[:head_end].decode()
+    cls = re.search(r"class\s+(\w+);", head).group(1)
+    fmt = re.search(r"format\s+(\w+);", head).group(1)
+    m = re.compile(rb"\s*(?://[^\n]*\s*)*(\d+)\s*\(").match(data, head_end)
+    n, at = int(m.group(1)), m.end()
+    comp = 3 if cls == "vectorField" else 1
+    if fmt == "binary":
+        arch = re.search(r'arch\s+"([^"]+)"', head)
+        bits = 64
+        if arch:
+            found = re.search(r"%s=(\d+)" % ("label" if cls == "labelField" else "scalar"),
+                              arch.group(1))
+            bits = int(found.group(1)) if found else 32 if cls == "labelField" else 64
+        code = {("labelField", 32): "i", ("labelField", 64): "q"}.get(
+            (cls, bits), "f" if bits == 32 else "d")
+        values = list(struct.unpack_from("<%d%s" % (n * comp, code), data, at))
+    else:
+        body = data[at:data.rindex(b")")].decode().replace("(", " ").replace(")", " ").split()
+        values = [int(v) if cls == "labelField" else float(v) for v in body]
+    if len(values) != n * comp:
+        raise ValueError("%s: expected %d values, found %d" % (path, n * comp, len(values)))
+    return cls, values, comp
+
+
+def field_values(path):
+    """The values of a field file: 3-tuples for a vectorField, numbers otherwise."""
+    _, values, comp = read_field(path)
+    if comp == 3:
+        return [tuple(values[3 * i:3 * i + 3]) for i in range(len(values) // 3)]
+    return values
+
+
+def swap_block(text, keyword, replacement):
+    """`text` (a dictionary) with the entry `keyword { ... }` replaced by `replacement`."""
+    start = text.index(keyword)
+    depth, end = 0, text.index("{", start)
+    for end in range(end, len(text)):
+        depth += {"{": 1, "}": -1}.get(text[end], 0)
+        if depth == 0:
+            break
+    return text[:start] + replacement + text[end + 1:]
+
+
+PLY_TYPES = {"char": "b", "int8": "b", "uchar": "B", "uint8": "B", "short": "h", "int16": "h",
+             "ushort": "H", "uint16": "H", "int": "i", "int32": "i", "uint": "I",
+             "uint32": "I", "float": "f", "float32": "f", "double": "d", "float64": "d"}
+
+
+def read_ply(path):
+    """A binary little-endian PLY: (vertices as (x, y, z), faces as index tuples)."""
+    with open(path, "rb") as f:
+        data = f.read()
+    end = data.index(b"end_header\n") + len(b"end_header\n")
+    head = data[:end].decode("ascii").splitlines()
+    if "format binary_little_endian 1.0" not in head:
+        raise ValueError(path + ": not a binary little-endian PLY")
+    elements = []
+    for line in head:
+        words = line.split()
+        if words[0] == "element":
+            elements.append((words[1], int(words[2]), []))
+        elif words[0] == "property":
+            elements[-1][2].append(words[1:])
+    at, vertices, faces = end, [], []
+    for name, count, props in elements:
+        for _ in range(count):
+            row = []
+            for p in props:
+                if p[0] == "list":
+                    k = struct.unpack_from("<" + PLY_TYPES[p[1]], data, at)[0]
+                    at += struct.calcsize(PLY_TYPES[p[1]])
+                    row.append(struct.unpack_from("<%d%s" % (k, PLY_TYPES[p[2]]), data, at))
+                    at += k * struct.calcsize(PLY_TYPES[p[2]])
+                else:
+                    row.append(struct.unpack_from("<" + PLY_TYPES[p[0]], data, at)[0])
+                    at += struct.calcsize(PLY_TYPES[p[0]])
+            if name == "vertex":
+                vertices.append(tuple(row[:3]))
+            elif name == "face":
+                faces.append(row[0])
+    return vertices, faces
+
+
+def mesh_area_volume(vertices, faces):
+    """Surface area and enclosed volume (divergence theorem) of a closed mesh."""
+    area = volume = 0.0
+    for face in faces:
+        for k in range(1, len(face) - 1):
+            a, b, c = vertices[face[0]], vertices[face[k]], vertices[face[k + 1]]
+            u = [b[i] - a[i] for i in range(3)]
+            w = [c[i] - a[i] for i in range(3)]
+            cross = [u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2],
+                     u[0] * w[1] - u[1] * w[0]]
+            area += 0.5 * math.sqrt(sum(x * x for x in cross))
+            volume += sum(a[i] * (b[(i + 1) % 3] * c[(i + 2) % 3] - b[(i + 2) % 3] * c[(i + 1) % 3])
+                          for i in range(3)) / 6.0
+    return area, abs(volume)
+
+
+def sphericity(path):
+    """Wadell's sphericity pi^(1/3) (6 V)^(2/3) / A of a PLY mesh: 1 for a sphere, 0.806
+    for a cube."""
+    area, volume = mesh_area_volume(*read_ply(path))
+    return math.pi ** (1.0 / 3.0) * (6.0 * volume) ** (2.0 / 3.0) / area
