@@ -58,43 +58,21 @@ const Phase& FluidProperties::phase(Index i) const {
     return phases_[static_cast<std::size_t>(i)];
 }
 
-Phase FluidProperties::singleFluid(std::span<const Index> used) const {
-    return common(used, true);
-}
-
 double FluidProperties::restDensity() const {
-    return common({}, false).rho0;
-}
-
-Phase FluidProperties::common(std::span<const Index> used, bool viscosityToo) const {
     if (phases_.empty()) {
         throw Error("fluidProperties: no phase defined");
     }
-    std::vector<const Phase*> in;
-    if (used.empty()) {
-        for (const Phase& p : phases_) {
-            in.push_back(&p);
-        }
-    } else {
-        for (Index i : used) {
-            in.push_back(&phase(i));
-        }
-    }
-    const Phase& first = *in.front();
-    for (const Phase* p : in) {
-        const bool rho = p->rho0 != first.rho0;
-        if (rho || (viscosityToo && p->nu != first.nu)) {
-            const char* key = rho ? "rho0" : "nu";
-            const double a = rho ? first.rho0 : first.nu, b = rho ? p->rho0 : p->nu;
-            throw Error::at(rho ? p->rho0At : p->nuAt, p->name + "/" + key,
-                            "phases '" + first.name + "' and '" + p->name + "' differ in " + key +
-                                " (" + number(a) + " and " + number(b) +
-                                "); phases of their own density and viscosity are not physics "
-                                "yet, so every particle of a run must share one: expected " +
-                                number(a) + ", found " + number(b));
+    const Phase& first = phases_.front();
+    for (const Phase& p : phases_) {
+        if (p.rho0 != first.rho0) {
+            throw Error::at(p.rho0At, p.name + "/rho0",
+                            "phases '" + first.name + "' and '" + p.name + "' differ in rho0 (" +
+                                number(first.rho0) + " and " + number(p.rho0) +
+                                "), and this needs the one rest density of the fluid: expected " +
+                                number(first.rho0) + ", found " + number(p.rho0));
         }
     }
-    return first;
+    return first.rho0;
 }
 
 }  // namespace spindrift

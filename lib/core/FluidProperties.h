@@ -3,7 +3,6 @@
 #include "core/Dictionary.h"
 #include "core/Types.h"
 
-#include <span>
 #include <string>
 #include <vector>
 
@@ -50,21 +49,15 @@ public:
     /// The phase of `phase` field value `i`; an Error naming the value when out of range.
     const Phase& phase(Index i) const;
 
-    /// The one fluid that the phases `used` (values of a `phase` field; all phases when
-    /// empty) make: their common rho0 and nu. Until phases are physics of their own (each
-    /// its density and viscosity), phases that differ in either are an Error naming the
-    /// file, line and key, rather than a run with one phase's values for all.
-    Phase singleFluid(std::span<const Index> used = {}) const;
-    /// The rest density all phases share (sphFoam's particle mass); phases of different
-    /// rho0 are the Error singleFluid() gives.
+    /// The rest density all phases share, for what treats the fluid as one (sphFoam's
+    /// particle mass, unless foamDict gives restDensity); phases of different rho0 are an
+    /// Error naming the file, line and key. sphSolve gives each phase its own.
     double restDensity() const;
 
     /// For tests and programs that build cases in code.
     void addPhase(Phase p) { phases_.push_back(std::move(p)); }
 
 private:
-    Phase common(std::span<const Index> used, bool viscosityToo) const;
-
     std::vector<Phase> phases_;
 };
 

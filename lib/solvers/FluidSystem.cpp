@@ -73,6 +73,7 @@ FluidSystem::FluidSystem(sph::ParticleSet fluid,
     if (!(settings_.mass > 0) || !(settings_.spacing > 0) || !(settings_.restDensity > 0)) {
         throw Error("FluidSystem: mass, spacing and rest density must be positive");
     }
+    settings_.boundaryNuGiven = settings_.boundaryNu >= 0;
     if (settings_.boundaryNu < 0) {
         settings_.boundaryNu = settings_.nu;
     }
@@ -90,6 +91,9 @@ FluidSystem::FluidSystem(sph::ParticleSet fluid,
         }
     }
     fluid_.addLabel("phase", 0);
+    if (settings_.phases.size() > 1) {
+        setUpPhases();
+    }
     fluid_.addScalar("rho", restDensity());
     fluid_.addScalar("p", 0);
     fluid_.addVector("a", Vec3::Zero(), false);
@@ -246,7 +250,42 @@ void FluidSystem::computeDensities(std::vector<Real>& rho) const {
     std::visit([&](const auto& k) { densities(k, rho); }, kernel_);
 }
 
-template <class K, bool WithPressure>
+void FluidSystem::setUpPhases() {
+    const auto& phases = settings_.phases;
+    const std::size_t np = phases.size();
+    for (const Index p : fluid_.label("phase")) {
+        if (p < 0 || static_cast<std::size_t>(p) >= np) {
+            throw Error("FluidSystem: a particle of phase " + std::to_string(p) + " of " +
+                        std::to_string(np));
+        }
+    }
+    const Real on = settings_.viscosity ? kViscosityFactor : 0;
+    densityRatio_.resize(np);
+    pairViscosity_.resize(np * np);
+    wallViscosity_.resize(np);
+    for (std::size_t a = 0; a < np; ++a) {
+        densityRatio_[a] = static_cast<Real>(phases[a].rho0 / settings_.restDensity);
+        for (std::size_t b = 0; b < np; ++b) {
+            const double ma = phases[a].rho0 * phases[a].nu, mb = phases[b].rho0 * phases[b].nu;
+            const double mu = ma + mb > 0 ? 2 * ma * mb / (ma + mb) : 0.0;
+            pairViscosity_[a * np + b] = on * static_cast<Real>(mu / phases[a].rho0);
+        }
+        // Wall friction: the phase's own nu unless sphSchemes gives the walls one.
+        wallViscosity_[a] =
+            on * static_cast<Real>(settings_.boundaryNuGiven ? settings_.boundaryNu : phases[a].nu);
+    }
+}
+
+void FluidSystem::scaleByPhaseDensity(std::vector<Real>& v) const {
+    if (!multiphase()) {
+        return;
+    }
+    const Index* phase = fluid_.label("phase").data();
+    const Real* ratio = densityRatio_.data();
+    parallelFor(0, size(), [&](std::int64_t i) { v[i] *= ratio[phase[i]]; });
+}
+
+template <class K, bool WithPressure, bool Multiphase>
 void FluidSystem::accelerations(const K& k,
                                 const std::vector<Real>& rho,
                                 const std::vector<Real>* p,
@@ -258,7 +297,6 @@ void FluidSystem::accelerations(const K& k,
     const Real nuFluid = settings_.viscosity ? kViscosityFactor * Real(settings_.nu) : 0;
     const Real nuWall = settings_.viscosity ? kViscosityFactor * Real(settings_.boundaryNu) : 0;
     const bool coupled = pv.coupled;
-    const bool friction = coupled && nuWall > 0;
     const bool penalty = pv.walls && settings_.boundary == BoundaryHandling::penalty;
     const Real r0 = static_cast<Real>(settings_.penaltyR0);
     const Real D = static_cast<Real>(settings_.penaltyD);
@@ -266,6 +304,11 @@ void FluidSystem::accelerations(const K& k,
     const Real p2 = static_cast<Real>(settings_.penaltyP2);
     const Vec3 g = gravity();
     const std::int64_t n = size();
+    // Multiphase: each particle's phase selects its row of pair viscosities and its
+    // inverse density ratio, which scales its pressure acceleration.
+    const Index* phase = Multiphase ? fluid_.label("phase").data() : nullptr;
+    const std::size_t np = densityRatio_.size();
+    const bool anyViscosity = Multiphase ? settings_.viscosity : nuFluid > 0;
     // p_j / rho_j^2 once per particle rather than once per pair.
     const Real* q = nullptr;
     if constexpr (WithPressure) {
@@ -283,6 +326,15 @@ void FluidSystem::accelerations(const K& k,
         if constexpr (WithPressure) {
             qi = q[i];
         }
+        Real inverseRatio = 1;
+        const Real* nuRow = nullptr;
+        Real nuWallI = nuWall;
+        if constexpr (Multiphase) {
+            const auto pi = static_cast<std::size_t>(phase[i]);
+            inverseRatio = 1 / densityRatio_[pi];
+            nuRow = pairViscosity_.data() + pi * np;
+            nuWallI = wallViscosity_[pi];
+        }
         // sum over a list of pairs of c(pair) grad W: one kernel gradient per pair serves
         // viscosity (eq. 8) and pressure (eq. 6); v_ij . x_ij / (r^2 + eps) is the viscous
         // part's velocity factor.
@@ -299,21 +351,25 @@ void FluidSystem::accelerations(const K& k,
             ay += sy;
             az += sz;
         };
-        if (nuFluid > 0 || WithPressure) {
+        if (anyViscosity || WithPressure) {
             const auto fluidPairs = [&](const auto& f) {
                 pv.forFluid(i, [&](const NeighbourPair& ij) {
                     f(ij, ui - pv.UX[ij.j], vi - pv.UY[ij.j], wi - pv.UZ[ij.j]);
                 });
             };
             addGradientSum(fluidPairs, [&](const NeighbourPair& ij, Real viscous) {
-                Real c = nuFluid * (m / rho[ij.j]) * viscous;
+                Real nu = nuFluid;
+                if constexpr (Multiphase) {
+                    nu = nuRow[phase[ij.j]];
+                }
+                Real c = nu * (m / rho[ij.j]) * viscous;
                 if constexpr (WithPressure) {
-                    c -= m * (qi + q[ij.j]);
+                    c -= inverseRatio * m * (qi + q[ij.j]);
                 }
                 return c;
             });
         }
-        if (friction || (WithPressure && coupled && qi != 0)) {
+        if ((coupled && nuWallI > 0) || (WithPressure && coupled && qi != 0)) {
             // Walls: friction towards their velocity, and the mirrored pressure (p_b = p_i,
             // rho_b = rho_i: both terms of the symmetric sum are p_i / rho_i^2).
             const auto wallPairs = [&](const auto& f) {
@@ -322,9 +378,9 @@ void FluidSystem::accelerations(const K& k,
                 });
             };
             addGradientSum(wallPairs, [&](const NeighbourPair& ib, Real viscous) {
-                Real c = nuWall * pv.volume[ib.j] * viscous;
+                Real c = nuWallI * pv.volume[ib.j] * viscous;
                 if constexpr (WithPressure) {
-                    c -= 2 * qi * pv.psi[ib.j];
+                    c -= inverseRatio * 2 * qi * pv.psi[ib.j];
                 }
                 return c;
             });
@@ -351,7 +407,14 @@ void FluidSystem::accelerations(const K& k,
 void FluidSystem::computeNonPressureAccelerations(const std::vector<Real>& rho,
                                                   sph::VectorField& a) const {
     std::visit(
-        [&](const auto& k) { accelerations<std::decay_t<decltype(k)>, false>(k, rho, nullptr, a); },
+        [&](const auto& k) {
+            using K = std::decay_t<decltype(k)>;
+            if (multiphase()) {
+                accelerations<K, false, true>(k, rho, nullptr, a);
+            } else {
+                accelerations<K, false, false>(k, rho, nullptr, a);
+            }
+        },
         kernel_);
     addModelAccelerations(rho, a);
 }
@@ -360,7 +423,14 @@ void FluidSystem::computeAccelerations(const std::vector<Real>& rho,
                                        const std::vector<Real>& p,
                                        sph::VectorField& a) const {
     std::visit(
-        [&](const auto& k) { accelerations<std::decay_t<decltype(k)>, true>(k, rho, &p, a); },
+        [&](const auto& k) {
+            using K = std::decay_t<decltype(k)>;
+            if (multiphase()) {
+                accelerations<K, true, true>(k, rho, &p, a);
+            } else {
+                accelerations<K, true, false>(k, rho, &p, a);
+            }
+        },
         kernel_);
     addModelAccelerations(rho, a);
 }
@@ -421,6 +491,8 @@ void FluidSystem::pressure(const K& k,
     scratch_.resize(fluid_.size());
     Real* q = scratch_.data();
     parallelFor(0, n, [&](std::int64_t i) { q[i] = p[i] / (rho[i] * rho[i]); });
+    const Real* ratio = multiphase() ? densityRatio_.data() : nullptr;
+    const Index* phase = ratio ? fluid_.label("phase").data() : nullptr;
     Real *AX = a.x(), *AY = a.y(), *AZ = a.z();
     parallelFor(0, n, [&](std::int64_t i) {
         const Real qi = q[i];
@@ -429,9 +501,10 @@ void FluidSystem::pressure(const K& k,
             i, k, m, [&](const NeighbourPair& ij, Real) { return qi + q[ij.j]; }, sx, sy, sz);
         // Mirrored: p_b = p_i and rho_b = rho_i, so the symmetric sum's two terms are equal.
         pv.addMirroredWallGradient(i, k, qi, sx, sy, sz);
-        AX[i] -= sx;
-        AY[i] -= sy;
-        AZ[i] -= sz;
+        const Real r = ratio ? 1 / ratio[phase[i]] : Real(1);
+        AX[i] -= r * sx;
+        AY[i] -= r * sy;
+        AZ[i] -= r * sz;
     });
 }
 

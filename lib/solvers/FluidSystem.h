@@ -50,6 +50,12 @@ enum class BoundaryHandling {
 /// viscosity { type laplacian; }
 /// ```
 /// Further models (XSPH, ...) are lib/models' FluidModels, added with addModel().
+/// What the solver needs of a phase of constant/fluidProperties.
+struct PhaseConstants {
+    double rho0 = 1000;  ///< kg/m^3
+    double nu = 0;       ///< m^2/s
+};
+
 struct FluidSettings {
     double restDensity = 1000;           ///< rho0, kg/m^3
     double mass = 0;                     ///< particle mass, kg (rho0 * particleVolume)
@@ -57,11 +63,16 @@ struct FluidSettings {
     Vec3d gravity = Vec3d(0, -9.81, 0);  ///< m/s^2
     double nu = 0;                       ///< kinematic viscosity of the fluid, m^2/s
     bool viscosity = true;               ///< eq. (8) on (viscosity/type laplacian)
+    /// The phases by `phase` label, each its rho0 and nu, when they differ (empty: one
+    /// fluid of restDensity and nu). restDensity and mass are then the reference the
+    /// solvers' densities are measured in (FluidSystem: multiphase).
+    std::vector<PhaseConstants> phases;
 
     BoundaryHandling boundary = BoundaryHandling::akinci2012;
-    double boundaryNu = -1;  ///< wall friction nu (m^2/s); < 0: the fluid's nu
-    double penaltyR0 = 0;    ///< m; 0: the spacing
-    double penaltyD = 0;     ///< m^2/s^2; 0: 5 |g| (fluid height), set by the system
+    double boundaryNu = -1;        ///< wall friction nu (m^2/s); < 0: the fluid's nu
+    bool boundaryNuGiven = false;  ///< set by FluidSystem: boundaryNu was given (>= 0)
+    double penaltyR0 = 0;          ///< m; 0: the spacing
+    double penaltyD = 0;           ///< m^2/s^2; 0: 5 |g| (fluid height), set by the system
     double penaltyP1 = 12;
     double penaltyP2 = 4;
 
@@ -129,6 +140,20 @@ public:
     const FluidSettings& settings() const { return settings_; }
 
     Real restDensity() const { return static_cast<Real>(settings_.restDensity); }
+    /// Phases of different rest densities or viscosities (Solenthaler and Pajarola 2008's
+    /// number-density formulation): every particle has the reference mass and density
+    /// (restDensity(), mass()) in the sums, so the densities the solvers compute are
+    /// rho0 V0 sum_j W_ij, and rho / restDensity() is each phase's compression alike; the
+    /// true density, pressure and mass of particle i are its phase's rho0 / restDensity()
+    /// times those, so that its pressure acceleration is the inverse ratio times the
+    /// single-mass one. Viscosity per pair is the harmonic mean of the phases' dynamic
+    /// viscosities, which keeps momentum and the shear stress continuous at an interface.
+    bool multiphase() const { return !densityRatio_.empty(); }
+    /// v_i *= rho0 of particle i's phase / restDensity(), for one value per fluid particle:
+    /// an equation of state's pressure of the reference fluid turned into the particle's
+    /// own (a stiffness in proportion to its rho0), or a density into its own. Nothing for
+    /// one fluid.
+    void scaleByPhaseDensity(std::vector<Real>& v) const;
     Real mass() const { return static_cast<Real>(settings_.mass); }
     Real spacing() const { return static_cast<Real>(settings_.spacing); }
     Vec3 gravity() const { return settings_.gravity.cast<Real>(); }
@@ -246,11 +271,12 @@ public:
 
 private:
     void computeBoundaryDepths();
+    void setUpPhases();
     std::vector<Motion> motions_;
     bool moving_ = false;
     template <class K>
     void densities(const K& k, std::vector<Real>& rho) const;
-    template <class K, bool WithPressure>
+    template <class K, bool WithPressure, bool Multiphase>
     void accelerations(const K& k,
                        const std::vector<Real>& rho,
                        const std::vector<Real>* p,
@@ -269,7 +295,12 @@ private:
     FluidSettings settings_;
     std::int64_t step_ = -1;
     long leakedEver_ = 0;
-    mutable std::vector<Real> scratch_;      ///< p / rho^2 per particle
+    mutable std::vector<Real> scratch_;  ///< p / rho^2 per particle
+    /// Multiphase only, by phase label: rho0_p / restDensity(); kViscosityFactor times the
+    /// harmonic mean of mu_p and mu_q over rho0_p (np x np); the wall friction factor.
+    std::vector<Real> densityRatio_;
+    std::vector<Real> pairViscosity_;
+    std::vector<Real> wallViscosity_;
     mutable std::vector<double> blockSums_;  ///< relativeError(): one sum per block
     mutable std::vector<Real> blockMaxima_;  ///< relativeError(): one maximum per block
     std::vector<std::unique_ptr<models::FluidModel>> models_;

@@ -58,6 +58,12 @@ public:
 
     /// A one-line description for the log (`SESPH: tait k = 1e5, gamma = 7`).
     virtual std::string describe() const { return type(); }
+
+    /// Whether the solver carries phases of different rest densities
+    /// (FluidSystem::multiphase): its pressure accelerations go through the system's,
+    /// which scale by each particle's density ratio. Solvers that form their own pressure
+    /// equations on one mass do not, and are refused such a case.
+    virtual bool carriesDensityRatios() const { return false; }
 };
 
 /// The pressure solvers by keyword; creators receive the `pressureSolver` dictionary and

@@ -230,13 +230,28 @@ void Simulation::readCase(const models::FluidModelRegistry* models) {
     if (!fluid.has("U")) {
         fluid.addVector("U");
     }
-    // One fluid until phases are physics of their own: the phases the particles carry
-    // must agree in rho0 and nu (an Error naming fluidProperties' key otherwise; it used
-    // to run every particle with the largest nu of all phases).
-    const Phase one = fluidProperties_.singleFluid(phasesUsed(fluid));
-    fs.restDensity = one.rho0;
-    fs.mass = one.rho0 * volume;
-    fs.nu = one.nu;
+    // Phases: the first one the particles carry is the reference density and mass; when
+    // the phases used differ in rho0 or nu, each particle's phase gives its own
+    // (FluidSystem::multiphase).
+    const std::vector<Index> used = phasesUsed(fluid);
+    const Phase& first = fluidProperties_.phase(used.empty() ? 0 : used.front());
+    const Phase* otherDensity = nullptr;
+    bool differ = false;
+    for (const Index p : used) {
+        const Phase& phase = fluidProperties_.phase(p);
+        differ = differ || phase.rho0 != first.rho0 || phase.nu != first.nu;
+        if (phase.rho0 != first.rho0 && !otherDensity) {
+            otherDensity = &phase;
+        }
+    }
+    fs.restDensity = first.rho0;
+    fs.mass = first.rho0 * volume;
+    fs.nu = first.nu;
+    if (differ) {
+        for (const Phase& phase : fluidProperties_.phases()) {
+            fs.phases.push_back({phase.rho0, phase.nu});
+        }
+    }
     sph::Kernel kernel = sph::makeKernel(schemes, Real(spacing));
     requireNeighbourMemory(schemes, double(sph::support(kernel)), volume, fluid.size(),
                            walls.particles.size());
@@ -245,6 +260,15 @@ void Simulation::readCase(const models::FluidModelRegistry* models) {
                                             std::move(walls.motions));
     addModels(schemes, models);
     solver_ = pressureSolvers().create(solution.subDict("pressureSolver"), *system_);
+    if (otherDensity && !solver_->carriesDensityRatios()) {
+        throw Error::at(otherDensity->rho0At, otherDensity->name + "/rho0",
+                        "phases '" + first.name + "' and '" + otherDensity->name +
+                            "' differ in rho0 (" + formatNumber("%g", first.rho0) + " and " +
+                            formatNumber("%g", otherDensity->rho0) + " kg/m^3), which " +
+                            solver_->type() +
+                            " cannot carry: it solves its pressure for one density; SESPH "
+                            "carries density ratios (docs/sphSolve.md, Phases)");
+    }
     const Dictionary* ts = solution.findDict("timeStep");
     timeStep_ = ts ? TimeStepControl(*ts, control_.settings().deltaT)
                    : TimeStepControl(Dictionary(), control_.settings().deltaT);
@@ -293,6 +317,13 @@ void Simulation::logSetup() {
               " s), step ", control_.index());
     log_.info("Fluid    : ", s.size(), " particles, spacing ", s.spacing(), " m, mass ", s.mass(),
               " kg, rho0 ", s.restDensity(), " kg/m^3, nu ", s.settings().nu, " m^2/s");
+    if (s.multiphase()) {
+        for (std::size_t p = 0; p < s.settings().phases.size(); ++p) {
+            const Phase& phase = fluidProperties_.phase(static_cast<Index>(p));
+            log_.info("Phase    : ", phase.name, " rho0 ", phase.rho0, " kg/m^3, nu ", phase.nu,
+                      " m^2/s (number-density formulation, masses rho0 V)");
+        }
+    }
     log_.info("Walls    : ", s.boundary().size(), " particles in ", bodyNames_.size(),
               " boundaries (",
               s.settings().boundary == BoundaryHandling::akinci2012 ? "akinci2012" : "penalty",
@@ -329,6 +360,9 @@ void Simulation::writeTime(const std::string& name) {
     FieldWriteOptions options = control_.settings().fieldWriteOptions();
     TimeWriter dir = case_.writeTime(name, TimeWriter::Existing::replaceFolder);
     options.location = name + "/fluid";
+    // Multiphase: the solvers' rho is measured in the reference density; each particle's
+    // own is written (the next step computes rho afresh).
+    system_->scaleByPhaseDensity(system_->fluid().scalar("rho"));
     sph::writeParticleSet(system_->fluid(), dir.setPath("fluid"), options);
     if (system_->hasMovingBoundaries()) {
         const sph::ParticleSet& walls = system_->boundary();

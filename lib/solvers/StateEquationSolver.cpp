@@ -85,6 +85,7 @@ PressureStats StateEquationSolver::step(FluidSystem& system, Real dt) {
         // counted as pressure time in full.
         const auto t0 = std::chrono::steady_clock::now();
         eos_->pressures(rho, p);
+        system.scaleByPhaseDensity(p);
         system.computeAccelerations(rho, p, a);
         stats.pressureTime += secondsSince(t0);
     } else {
@@ -107,6 +108,7 @@ PressureStats StateEquationSolver::step(FluidSystem& system, Real dt) {
         }
         system.predictDensities(rho, predictedVelocity_, dt, predictedDensity_);
         eos_->pressures(predictedDensity_, p);
+        system.scaleByPhaseDensity(p);
         system.addPressureAccelerations(p, rho, a);
         stats.pressureTime += secondsSince(t0);
     }

@@ -56,6 +56,7 @@ public:
     PressureStats step(FluidSystem& system, Real dt) override;
     double maxDeltaT(const FluidSystem& system) const override;
     std::string describe() const override;
+    bool carriesDensityRatios() const override { return true; }
 
     const EquationOfState& equationOfState() const { return *eos_; }
     bool splitting() const { return splitting_; }

@@ -1,9 +1,27 @@
 # Script tests: whole applications on small cases, checked with the tools users open the
 # results in. Each add_test is self-contained.
 
+find_program(SPINDRIFT_PYTHON3 NAMES python3)
+
+# spindrift_script_test(NAME TIMEOUT TARGET...): tests/cases/NAME.py run with the bin and
+# source directories, when python3 and every TARGET (the applications it runs) are built.
+function(spindrift_script_test name timeout)
+  if(NOT SPINDRIFT_PYTHON3)
+    return()
+  endif()
+  foreach(target ${ARGN})
+    if(NOT TARGET ${target})
+      return()
+    endif()
+  endforeach()
+  add_test(NAME ${name}
+           COMMAND ${SPINDRIFT_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/${name}.py
+                   ${CMAKE_BINARY_DIR}/bin ${CMAKE_SOURCE_DIR})
+  set_tests_properties(${name} PROPERTIES TIMEOUT ${timeout})
+endfunction()
+
 # sphToVTK output read by ParaView's own readers (pvpython) and by meshio; skipped (77)
 # when pvpython is not installed.
-find_program(SPINDRIFT_PYTHON3 NAMES python3)
 if(TARGET sphToVTK AND SPINDRIFT_PYTHON3)
   add_test(NAME paraviewRead
            COMMAND ${SPINDRIFT_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/paraviewRead.py
@@ -34,12 +52,7 @@ endif()
 # per writeFormat, a case sphToVTK converts), and that each kind of bad input is one clear
 # error naming the dictionary entry and writes nothing.
 find_program(SPINDRIFT_PYTHON3 NAMES python3)
-if(TARGET sphSample AND SPINDRIFT_PYTHON3)
-  add_test(NAME sphSample
-           COMMAND ${SPINDRIFT_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/sphSample.py
-                   ${CMAKE_BINARY_DIR}/bin ${CMAKE_SOURCE_DIR})
-  set_tests_properties(sphSample PROPERTIES TIMEOUT 120)
-endif()
+spindrift_script_test(sphSample 120 sphSample)
 
 # sphRender on a small case made by the script: PNGs decoded by Pillow (the system python's;
 # skipped, 77, without it), -view/-latestTime, missing-input and renderDict errors.
@@ -54,12 +67,7 @@ endif()
 # sphSolve on the dam break of etc/sampleDict at 0.1 m (sampled by sphSample, with
 # etc/sphSchemes and etc/sphSolution): per-step log and solverInfo.dat, SIGINT/SIGTERM write
 # the current time and exit 0, restart from it, a controlDict edit while running, bad input.
-if(TARGET sphSolve AND TARGET sphSample AND SPINDRIFT_PYTHON3)
-  add_test(NAME sphSolve
-           COMMAND ${SPINDRIFT_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/sphSolve.py
-                   ${CMAKE_BINARY_DIR}/bin ${CMAKE_SOURCE_DIR})
-  set_tests_properties(sphSolve PROPERTIES TIMEOUT 180)
-endif()
+spindrift_script_test(sphSolve 180 sphSolve sphSample)
 
 # sphSurface on a small case made by the script (from etc/surfaceDict): -latestTime and all
 # times, binary PLY read back and checked closed and oriented, OBJ, the .vdb's grids and
@@ -166,22 +174,17 @@ endif()
 # A tank filled to its walls (box, cylinder, sphere, mesh) under each pressure solver: the
 # default gap and lattice phase give a quiet start, with no leak and no blow-up; a smaller
 # gap that crowds the walls is a warning.
-if(TARGET sphSample AND TARGET sphSolve AND SPINDRIFT_PYTHON3)
-  add_test(NAME filledTank
-           COMMAND ${SPINDRIFT_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/filledTank.py
-                   ${CMAKE_BINARY_DIR}/bin ${CMAKE_SOURCE_DIR})
-  set_tests_properties(filledTank PROPERTIES TIMEOUT 180)
-endif()
+spindrift_script_test(filledTank 180 sphSample sphSolve)
 
 # Surface tension and adhesion (akinci2013, issue 17): a cube without gravity becomes a
 # sphere under every pressure solver (sphericity of sphSurface's mesh), and a drop on a
 # plate spreads wider as adhesion rises. About 75 s.
-if(TARGET sphSample AND TARGET sphSolve AND TARGET sphSurface AND SPINDRIFT_PYTHON3)
-  add_test(NAME surfaceTension
-           COMMAND ${SPINDRIFT_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/surfaceTension.py
-                   ${CMAKE_BINARY_DIR}/bin ${CMAKE_SOURCE_DIR})
-  set_tests_properties(surfaceTension PROPERTIES TIMEOUT 400)
-endif()
+spindrift_script_test(surfaceTension 400 sphSample sphSolve sphSurface)
+
+# Phases of their own density and viscosity (issue 17): layers at density ratios 2 and 10
+# at rest, a rising light sphere, DFSPH's refusal of density ratios, two viscosities in one
+# run. About 75 s.
+spindrift_script_test(twoPhases 400 sphSample sphSolve)
 
 # Writers and readers of one case at once (issue 16), each on a 1000-particle dam break:
 # - concurrentWriters: sphSolve with purgeWrite 2 writing every step while sphSurface,

@@ -208,8 +208,9 @@ def main():
         check(p.returncode == 0 and "0.02" in times(case),
               "-dict FILE is read instead of system/sphSolution", p.stdout[-800:] + p.stderr)
 
-        # Two phases of different viscosity in one run are refused, naming the key (sphSolve
-        # ran every particle with the larger nu before, without a word).
+        # Two phases of different viscosity in one run: each particle has its phase's (the
+        # log lists both; sphSolve ran every particle with the larger nu once, and then
+        # refused the case until phases had their own viscosity, issue 17).
         case = os.path.join(tmp, "phases")
         make_case(case, bindir, source, "0.1")
         props = os.path.join(case, "constant", "fluidProperties")
@@ -229,9 +230,10 @@ def main():
         open(phase, "wb").write(head + b"(" + rest)
         p = subprocess.run([os.path.join(bindir, "sphSolve"), "-case", case],
                            capture_output=True, text=True)
-        check(p.returncode == 1 and re.search(r"fluidProperties:\d+: oil/nu: phases 'water' and "
-                                              r"'oil' differ in nu", p.stderr) is not None
-              and count > 1, "phases of different nu are one error naming the key", p.stderr)
+        check(p.returncode == 0 and re.search(r"Phase +: oil rho0 1000 kg/m\^3, nu 0.0001 "
+                                              r"m\^2/s", p.stdout) is not None
+              and count > 1, "phases of different nu run, each with its own", p.stdout[-1500:]
+              + p.stderr)
         p = subprocess.run([os.path.join(bindir, "sphSolve"), "-help"], capture_output=True,
                            text=True)
         check(p.returncode == 0 and "-case" in p.stdout, "-help")

@@ -16,27 +16,22 @@ TEST(FluidProperties, PhasesInOrder) {
     EXPECT_DOUBLE_EQ(p.phase(1).nu, 5e-5);
     EXPECT_DOUBLE_EQ(p.restDensity(), 1000);
     EXPECT_THROW(p.phase(2), Error);
-    // One phase at a time is one fluid; both together differ in nu.
-    const std::vector<Index> water{0, 0}, both{0, 1};
-    EXPECT_DOUBLE_EQ(p.singleFluid(water).nu, 1e-6);
-    EXPECT_THROW(p.singleFluid(both), Error);
 }
 
-// What sphSolve did before: every particle ran with the largest nu, without a word.
-TEST(FluidProperties, PhasesThatDifferAreRefusedNamingFileLineAndKey) {
+// sphFoam's one density: phases of different rho0 name the key of the second.
+TEST(FluidProperties, OneRestDensityOfPhasesThatDifferNamesFileLineAndKey) {
     const Dictionary d = Dictionary::parse(
-        "phases (water oil);\nwater { rho0 1000; nu 1e-6; }\noil { rho0 1000; nu 1e-5; }",
+        "phases (water oil);\nwater { rho0 1000; nu 1e-6; }\noil { rho0 800; nu 1e-5; }",
         "constant/fluidProperties");
     const FluidProperties p(d);
     try {
-        p.singleFluid();
+        p.restDensity();
         FAIL() << "no error";
     } catch (const Error& e) {
         EXPECT_STREQ(e.what(),
-                     "constant/fluidProperties:3: oil/nu: phases 'water' and 'oil' differ in nu "
-                     "(1e-06 and 1e-05); phases of their own density and viscosity are not "
-                     "physics yet, so every particle of a run must share one: expected 1e-06, "
-                     "found 1e-05");
+                     "constant/fluidProperties:3: oil/rho0: phases 'water' and 'oil' differ in "
+                     "rho0 (1000 and 800), and this needs the one rest density of the fluid: "
+                     "expected 1000, found 800");
     }
 }
 

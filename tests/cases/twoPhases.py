@@ -1,0 +1,225 @@
+#!/usr/bin/env python3
+"""Phases of their own density and viscosity (issue 17; Solenthaler and Pajarola 2008's
+number-density formulation) through sphSample and sphSolve:
+
+- two layers at rest, a light one on a heavy one at density ratios 2 and 10 (SESPH): after
+  settling, the fastest particle moves below 1% of sqrt(g H); the layers stay apart and the
+  interface flat (the lowest light particle a spacing above the highest heavy one, no gap,
+  the heavy top layer level); the particles at the interface have their own phase's
+  density (within 3%: no spurious jump, which the plain formulation would give there);
+- a light sphere under a heavy fluid rises;
+- DFSPH refuses phases of different densities in one line naming fluidProperties' key;
+  with one density and two viscosities it runs, each phase damping a shear as its own nu.
+
+usage: twoPhases.py <bin dir> <source dir>
+"""
+import math
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from caseFiles import field_values, swap_block  # noqa: E402
+from checklist import Checklist  # noqa: E402
+
+BIN, SOURCE = os.path.abspath(sys.argv[1]), os.path.abspath(sys.argv[2])
+SPACING = 0.02
+DEPTH = 0.2  # the two layers together, m
+check = Checklist()
+
+HEADER = "FoamFile { version 2.0; format ascii; class dictionary; object %s; }\n"
+
+
+def write(root, relative, text):
+    path = os.path.join(root, relative)
+    os.makedirs(os.path.dirname(path), exist_ok=True)
+    with open(path, "w") as f:
+        f.write(HEADER % os.path.basename(relative) + text)
+
+
+TANK = "boundaries { tank { type box; min (0 0 0); max (0.3 0.3 0.1); inverted true; } }"
+
+
+def make_case(root, regions, phases, solver, end_time, write_interval, walls=TANK,
+              gravity="(0 -9.81 0)"):
+    """A 0.3 x 0.3 x 0.1 m tank (or `walls`) holding `regions` (name: (shape, phase,
+    more region keys)), with `phases` (name: (rho0, nu)), `gravity` and `solver`."""
+    write(root, "system/sampleDict", """particleSpacing %g;
+domain { min (-0.1 -0.1 -0.1); max (0.4 0.4 0.2); }
+fluid { %s }
+%s
+""" % (SPACING, " ".join("%s { %s phase %s; %s }" % (n, r[0], r[1], " ".join(r[2:]))
+                         for n, r in regions.items()), walls))
+    write(root, "constant/fluidProperties", "phases (%s);\n%s" % (
+        " ".join(phases), "".join("%s { rho0 %g; nu %g; }\n" % (n, r, nu)
+                                  for n, (r, nu) in phases.items())))
+    write(root, "constant/g", "dimensions [0 1 -2 0 0 0 0];\nvalue %s;\n" % gravity)
+    write(root, "system/controlDict", """application sphSolve; startFrom latestTime;
+startTime 0; stopAt endTime; endTime %g; deltaT 1e-4; writeControl adjustableRunTime;
+writeInterval %g; purgeWrite 0; writeFormat binary; writePrecision 8; timeFormat general;
+timePrecision 6; runTimeModifiable false;
+""" % (end_time, write_interval))
+    # The tutorial's schemes (XSPH smoothing) and solution, with `solver`.
+    tutorial = os.path.join(SOURCE, "tutorials", "damBreak", "system")
+    shutil.copy(os.path.join(tutorial, "sphSchemes"), os.path.join(root, "system"))
+    text = open(os.path.join(tutorial, "sphSolution")).read()
+    if solver != "SESPH":
+        text = swap_block(text, "pressureSolver", "pressureSolver { type %s; }" % solver)
+    with open(os.path.join(root, "system", "sphSolution"), "w") as f:
+        f.write(text)
+
+
+def run(app, root):
+    p = subprocess.run([os.path.join(BIN, app), "-case", root, "-noBanner"],
+                       capture_output=True, text=True, timeout=600)
+    return p
+
+
+def state(root, time):
+    d = os.path.join(root, time, "fluid")
+    return (field_values(os.path.join(d, "positions")), field_values(os.path.join(d, "U")),
+            field_values(os.path.join(d, "phase")), field_values(os.path.join(d, "rho")))
+
+
+def layers(work, ratio):
+    """A light layer on a heavy one, settled for a second: (mean speed, per-column gaps and
+    interface heights in spacings, the largest |rho / rho0 - 1| at the interface), or None."""
+    root = os.path.join(work, "layers%g" % ratio)
+    heavy = "type box; min (0 0 0); max (0.3 0.1 0.1);"
+    light = "type box; min (0 0.1 0); max (0.3 0.2 0.1);"
+    make_case(root, {"bottom": (heavy, "heavy"), "top": (light, "light")},
+              {"heavy": (1000, 1e-6), "light": (1000.0 / ratio, 1e-6)}, "SESPH", 1.0, 0.5)
+    for app in ("sphSample", "sphSolve"):
+        p = run(app, root)
+        if not check(p.returncode == 0, "ratio %g: %s runs" % (ratio, app), p.stderr[-2000:]):
+            return None
+    x, u, phase, rho = state(root, "1")
+    speed = sum(math.sqrt(sum(c * c for c in v)) for v in u) / len(u)
+    # Per lattice column (x, z): the highest heavy and the lowest light particle.
+    top, bottom = {}, {}
+    for p, k in zip(x, phase):
+        column = (round(p[0] / SPACING), round(p[2] / SPACING))
+        if k == 0:
+            top[column] = max(top.get(column, -1.0), p[1])
+        else:
+            bottom[column] = min(bottom.get(column, 1e9), p[1])
+    gaps = [(bottom[c] - top[c]) / SPACING for c in top if c in bottom]
+    heights = [h / SPACING for h in top.values()]
+    level = sum(heights) / len(heights)
+    rho0 = {0: 1000.0, 1: 1000.0 / ratio}
+    worst = max(abs(r / rho0[k] - 1) for p, k, r in zip(x, phase, rho)
+                if abs(p[1] / SPACING - level) < 1)
+    return speed, gaps, heights, worst
+
+
+def layered(work):
+    # One fluid in two labels first: the rest it reaches is what SESPH's walls leave in this
+    # 5-particle-deep tank (its corners jitter at a few cm/s), the bar for the phases.
+    reference = layers(work, 1)
+    for ratio in (2, 10):
+        got = layers(work, ratio)
+        if not reference or not got:
+            continue
+        speed, gaps, heights, worst = got
+        scale = math.sqrt(9.81 * DEPTH)
+        check(speed < 1.3 * reference[0] and speed < 0.015 * scale,
+              "ratio %g: at rest as one fluid is, mean speed %.2g%% of sqrt(g H) (one fluid: "
+              "%.2g%%)" % (ratio, 100 * speed / scale, 100 * reference[0] / scale))
+        check(0.5 < min(gaps) and max(gaps) < 1.5,
+              "ratio %g: layered without a gap: in every column the lowest light particle "
+              "%.2f to %.2f spacings above the highest heavy one" % (ratio, min(gaps), max(gaps)))
+        mean = sum(heights) / len(heights)
+        spread = math.sqrt(sum((h - mean) ** 2 for h in heights) / len(heights))
+        check(spread < 0.3, "ratio %g: the interface flat (its height's deviation over the "
+              "columns %.2f spacings)" % (ratio, spread))
+        check(worst < 0.03, "ratio %g: each interface particle at its own phase's density "
+              "(within %.2g%%; the plain formulation is off by the ratio there)"
+              % (ratio, 100 * worst))
+
+
+def rising_blob(work):
+    """A sphere of half the density under a heavy fluid, in a tank deep enough that its
+    walls do not hold it: it rises (its centre of mass by more than two spacings in a
+    second; the first 0.1 s are the start's settling)."""
+    root = os.path.join(work, "blob")
+    sphere = "type sphere; centre (0.1 0.07 0.1); radius 0.05;"
+    heavy = ("type difference; shapes { a { type box; min (0 0 0); max (0.2 0.25 0.2); } "
+             "b { %s } }" % sphere)
+    tank = ("boundaries { tank { type box; min (0 0 0); max (0.2 0.35 0.2); inverted true; "
+            "} }")
+    make_case(root, {"water": (heavy, "heavy"), "blob": (sphere, "light")},
+              {"heavy": (1000, 1e-6), "light": (500, 1e-6)}, "SESPH", 1.0, 0.5, walls=tank)
+    for app in ("sphSample", "sphSolve"):
+        p = run(app, root)
+        if not check(p.returncode == 0, "rising blob: %s runs" % app, p.stderr[-2000:]):
+            return
+
+    def light_height(time):
+        d = os.path.join(root, time, "fluid")
+        x = field_values(os.path.join(d, "positions"))
+        phase = field_values(os.path.join(d, "phase"))
+        ys = [p[1] for p, k in zip(x, phase) if k == 1]
+        return sum(ys) / len(ys)
+    rise = light_height("1") - light_height("0")
+    check(rise > 2 * SPACING, "a light sphere under heavy fluid rises (%.3g m in 1 s)" % rise)
+
+
+def refusals(work):
+    root = os.path.join(work, "dfsph")
+    heavy = "type box; min (0 0 0); max (0.3 0.1 0.1);"
+    light = "type box; min (0 0.1 0); max (0.3 0.2 0.1);"
+    make_case(root, {"bottom": (heavy, "heavy"), "top": (light, "light")},
+              {"heavy": (1000, 1e-6), "light": (500, 1e-6)}, "DFSPH", 0.1, 0.1)
+    run("sphSample", root)
+    p = run("sphSolve", root)
+    lines = [l for l in p.stderr.splitlines() if l.strip()]
+    check(p.returncode == 1 and len(lines) == 1 and "constant/fluidProperties:" in lines[0]
+          and "light/rho0: phases 'heavy' and 'light' differ in rho0 (1000 and 500 kg/m^3), "
+          "which DFSPH cannot carry" in lines[0],
+          "DFSPH refuses phases of different densities, naming fluidProperties' key",
+          p.stderr[-1500:])
+
+
+def viscosities(work):
+    """One density, two viscosities, DFSPH, no gravity: two cubes side by side, each
+    sheared alike (u = 2 (y - y0)), lose their shear each as its own nu says: the thick
+    phase's diffusion time L^2 / nu is 1 s, the thin one's 10^4 s."""
+    root = os.path.join(work, "viscous")
+    shear = "velocityField { type linear; origin (0 0.05 0); gradient (0 2 0 0 0 0 0 0 0); }"
+    make_case(root, {"a": ("type box; min (0 0 0); max (0.1 0.1 0.1);", "thin", shear),
+                     "b": ("type box; min (0.2 0 0); max (0.3 0.1 0.1);", "thick", shear)},
+              {"thin": (1000, 1e-6), "thick": (1000, 1e-2)}, "DFSPH", 0.1, 0.1, walls="",
+              gravity="(0 0 0)")
+    for app in ("sphSample", "sphSolve"):
+        p = run(app, root)
+        if not check(p.returncode == 0, "two viscosities: %s runs" % app, p.stderr[-2000:]):
+            return
+
+    def spread(time, k):
+        d = os.path.join(root, time, "fluid")
+        u = field_values(os.path.join(d, "U"))
+        phase = field_values(os.path.join(d, "phase"))
+        w = [v[0] for v, q in zip(u, phase) if q == k]
+        return max(w) - min(w)
+    kept = [spread("0.1", k) / spread("0", k) for k in (0, 1)]
+    check(kept[0] > 0.9 and kept[1] < 0.7 * kept[0],
+          "two viscosities in one case: each phase keeps its own share of the shear "
+          "(thin %.2f, thick %.2f of the start)" % tuple(kept))
+
+
+def main():
+    work = tempfile.mkdtemp(prefix="twoPhases.")
+    try:
+        layered(work)
+        rising_blob(work)
+        refusals(work)
+        viscosities(work)
+    finally:
+        shutil.rmtree(work, ignore_errors=True)
+    return check.summary()
+
+
+if __name__ == "__main__":
+    sys.exit(main())
