@@ -1,5 +1,6 @@
 #include "core/Error.h"
 #include "geometry/FileExtension.h"
+#include "geometry/OffReader.h"
 #include "geometry/PlyReader.h"
 #include "geometry/TriangleMesh.h"
 
@@ -117,9 +118,12 @@ TriangleMesh TriangleMesh::load(const std::filesystem::path& file) {
     }
     // Every PLY goes to PlyReader: assimp drops per-vertex attributes (U.x, ...), and its
     // PLY importer aborts the process (a failed ai_assert) on some malformed files.
+    // OFF goes to readOff: assimp's OFF importer aborts on a face index that is no number.
     TriangleMesh mesh;
     if (lowerExtension(file) == ".ply") {
         mesh = PlyReader::canRead(file) ? PlyReader::read(file) : PlyReader::readAny(file);
+    } else if (lowerExtension(file) == ".off") {
+        mesh = readOff(file);
     } else {
         mesh = loadWithAssimp(file);
     }

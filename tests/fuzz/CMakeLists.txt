@@ -41,6 +41,7 @@ target_compile_options(spindrift_core_fuzz PRIVATE -fsanitize=fuzzer-no-link ${f
 add_library(spindrift_geometry_fuzz STATIC
             ${CMAKE_SOURCE_DIR}/lib/geometry/PlyReader.cpp
             ${CMAKE_SOURCE_DIR}/lib/geometry/MeshImport.cpp
+            ${CMAKE_SOURCE_DIR}/lib/geometry/OffReader.cpp
             ${CMAKE_SOURCE_DIR}/lib/geometry/TriangleMesh.cpp
             ${CMAKE_SOURCE_DIR}/lib/geometry/OpenVdb.cpp)
 target_link_libraries(spindrift_geometry_fuzz PUBLIC spindrift_core_fuzz OpenVDB::openvdb

@@ -93,7 +93,8 @@ TEST(ReaderCorpus, EveryHostileFileIsAnErrorNamingIt) {
     for (const char* kind : {"ply", "mesh"}) {
         for (const fs::path& f : files(data(kind) / "hostile")) {
             const std::string e = errorOf([&] { TriangleMesh::load(f); });
-            EXPECT_EQ(e.rfind(f.string() + ": ", 0), 0u) << e;
+            // "file: ..." or "file:line: ...".
+            EXPECT_EQ(e.rfind(f.string() + ":", 0), 0u) << e;
             if (f.extension() == ".ply") {
                 EXPECT_EQ(errorOf([&] { PlyReader::read(f); }).rfind(f.string() + ": ", 0), 0u);
             }
@@ -148,7 +149,7 @@ INSTANTIATE_TEST_SUITE_P(
                 "truncated data: expected 4611686018427387905 vertices of 3 floats"},
         Hostile{"directFaceCountWraps.ply", true,
                 "truncated data: expected 1418980313362273202 faces"}),
-    [](const testing::TestParamInfo<Hostile>& info) { return stem(info.param.file); });
+    [](const testing::TestParamInfo<Hostile>& param) { return stem(param.param.file); });
 
 TEST(ReaderCorpus, AnElementWithoutPropertiesIsNotLoopedOver) {
     // 10^18 faces of nothing used to be 10^18 turns of an empty loop.
@@ -156,6 +157,20 @@ TEST(ReaderCorpus, AnElementWithoutPropertiesIsNotLoopedOver) {
     EXPECT_EQ(PlyReader::readAny(f).triangleCount(), 0u);
     EXPECT_EQ(errorOf([&] { TriangleMesh::load(f); }),
               f.string() + ": cannot read surface: no triangles in the file");
+}
+
+TEST(ReaderCorpus, AssimpNeverSeesAnOff) {
+    // fuzz_mesh's findings: assimp's OFF importer took "3 dae 1" (and a coordinate of NUL
+    // bytes) for data, and a failed ai_assert in its post-processing aborted the process.
+    const fs::path hostile = data("mesh") / "hostile";
+    EXPECT_EQ(errorOf([&] { TriangleMesh::load(hostile / "offIndexNotANumberShort.off"); }),
+              (hostile / "offIndexNotANumberShort.off").string() +
+                  ":7: cannot read OFF: a face of 3 corners lists 2 numbers");
+    EXPECT_EQ(errorOf([&] { TriangleMesh::load(hostile / "offIndexNotANumber.off"); })
+                  .rfind((hostile / "offIndexNotANumber.off").string() +
+                             ":5: cannot read OFF: expected a coordinate, found '",
+                         0),
+              0u);
 }
 
 TEST(ReaderCorpus, AssimpNeverSeesAPly) {
@@ -199,8 +214,8 @@ INSTANTIATE_TEST_SUITE_P(
         std::pair{"rootChildrenHuge.vdb",
                   "grid 'surface': a root node of 0 tiles and 4294967295 children needs at "
                   "least 35235911688180 bytes, more than the grid's"}),
-    [](const testing::TestParamInfo<std::pair<const char*, const char*>>& info) {
-        return stem(info.param.first);
+    [](const testing::TestParamInfo<std::pair<const char*, const char*>>& param) {
+        return stem(param.param.first);
     });
 
 TEST(ReaderCorpus, FindGridFileSkipsAHostileVdb) {
