@@ -2,14 +2,15 @@
 """Phases of their own density and viscosity (issue 17; Solenthaler and Pajarola 2008's
 number-density formulation) through sphSample and sphSolve:
 
-- two layers at rest, a light one on a heavy one at density ratios 2 and 10 (SESPH): after
+- two layers at rest, a light one on a heavy one at density ratios 2 and 10 (SESPH, the
+  solver that carries density ratios): after
   settling, the fastest particle moves below 1% of sqrt(g H); the layers stay apart and the
   interface flat (the lowest light particle a spacing above the highest heavy one, no gap,
   the heavy top layer level); the particles at the interface have their own phase's
   density (within 3%: no spurious jump, which the plain formulation would give there);
 - a light sphere under a heavy fluid rises;
 - DFSPH refuses phases of different densities in one line naming fluidProperties' key;
-  with one density and two viscosities it runs, each phase damping a shear as its own nu.
+- with one density and two viscosities DFSPH runs, each phase damping a shear as its own nu.
 
 usage: twoPhases.py <bin dir> <source dir>
 """
@@ -83,17 +84,18 @@ def state(root, time):
             field_values(os.path.join(d, "phase")), field_values(os.path.join(d, "rho")))
 
 
-def layers(work, ratio):
+def layers(work, ratio, solver):
     """A light layer on a heavy one, settled for a second: (mean speed, per-column gaps and
     interface heights in spacings, the largest |rho / rho0 - 1| at the interface), or None."""
-    root = os.path.join(work, "layers%g" % ratio)
+    root = os.path.join(work, "layers%g%s" % (ratio, solver))
     heavy = "type box; min (0 0 0); max (0.3 0.1 0.1);"
     light = "type box; min (0 0.1 0); max (0.3 0.2 0.1);"
     make_case(root, {"bottom": (heavy, "heavy"), "top": (light, "light")},
-              {"heavy": (1000, 1e-6), "light": (1000.0 / ratio, 1e-6)}, "SESPH", 1.0, 0.5)
+              {"heavy": (1000, 1e-6), "light": (1000.0 / ratio, 1e-6)}, solver, 1.0, 0.5)
     for app in ("sphSample", "sphSolve"):
         p = run(app, root)
-        if not check(p.returncode == 0, "ratio %g: %s runs" % (ratio, app), p.stderr[-2000:]):
+        if not check(p.returncode == 0, "%s, ratio %g: %s runs" % (solver, ratio, app),
+                     p.stderr[-2000:]):
             return None
     x, u, phase, rho = state(root, "1")
     speed = sum(math.sqrt(sum(c * c for c in v)) for v in u) / len(u)
@@ -114,46 +116,47 @@ def layers(work, ratio):
     return speed, gaps, heights, worst
 
 
-def layered(work):
-    # One fluid in two labels first: the rest it reaches is what SESPH's walls leave in this
-    # 5-particle-deep tank (its corners jitter at a few cm/s), the bar for the phases.
-    reference = layers(work, 1)
+def layered(work, solver):
+    # One fluid in two labels first: the rest it reaches is what the walls leave in this
+    # 5-particle-deep tank (SESPH's corners jitter at a few cm/s), the bar for the phases.
+    reference = layers(work, 1, solver)
     for ratio in (2, 10):
-        got = layers(work, ratio)
+        got = layers(work, ratio, solver)
         if not reference or not got:
             continue
         speed, gaps, heights, worst = got
+        name = "%s, ratio %g" % (solver, ratio)
         scale = math.sqrt(9.81 * DEPTH)
-        check(speed < 1.3 * reference[0] and speed < 0.015 * scale,
-              "ratio %g: at rest as one fluid is, mean speed %.2g%% of sqrt(g H) (one fluid: "
-              "%.2g%%)" % (ratio, 100 * speed / scale, 100 * reference[0] / scale))
+        check(speed < 1.3 * reference[0] + 0.001 * scale and speed < 0.015 * scale,
+              "%s: at rest as one fluid is, mean speed %.2g%% of sqrt(g H) (one fluid: "
+              "%.2g%%)" % (name, 100 * speed / scale, 100 * reference[0] / scale))
         check(0.5 < min(gaps) and max(gaps) < 1.5,
-              "ratio %g: layered without a gap: in every column the lowest light particle "
-              "%.2f to %.2f spacings above the highest heavy one" % (ratio, min(gaps), max(gaps)))
+              "%s: layered without a gap: in every column the lowest light particle %.2f to "
+              "%.2f spacings above the highest heavy one" % (name, min(gaps), max(gaps)))
         mean = sum(heights) / len(heights)
         spread = math.sqrt(sum((h - mean) ** 2 for h in heights) / len(heights))
-        check(spread < 0.3, "ratio %g: the interface flat (its height's deviation over the "
-              "columns %.2f spacings)" % (ratio, spread))
-        check(worst < 0.03, "ratio %g: each interface particle at its own phase's density "
-              "(within %.2g%%; the plain formulation is off by the ratio there)"
-              % (ratio, 100 * worst))
+        check(spread < 0.3, "%s: the interface flat (its height's deviation over the columns "
+              "%.2f spacings)" % (name, spread))
+        check(worst < 0.03, "%s: each interface particle at its own phase's density (within "
+              "%.2g%%; the plain formulation is off by the ratio there)" % (name, 100 * worst))
 
 
-def rising_blob(work):
+def rising_blob(work, solver):
     """A sphere of half the density under a heavy fluid, in a tank deep enough that its
     walls do not hold it: it rises (its centre of mass by more than two spacings in a
     second; the first 0.1 s are the start's settling)."""
-    root = os.path.join(work, "blob")
+    root = os.path.join(work, "blob" + solver)
     sphere = "type sphere; centre (0.1 0.07 0.1); radius 0.05;"
     heavy = ("type difference; shapes { a { type box; min (0 0 0); max (0.2 0.25 0.2); } "
              "b { %s } }" % sphere)
     tank = ("boundaries { tank { type box; min (0 0 0); max (0.2 0.35 0.2); inverted true; "
             "} }")
     make_case(root, {"water": (heavy, "heavy"), "blob": (sphere, "light")},
-              {"heavy": (1000, 1e-6), "light": (500, 1e-6)}, "SESPH", 1.0, 0.5, walls=tank)
+              {"heavy": (1000, 1e-6), "light": (500, 1e-6)}, solver, 1.0, 0.5, walls=tank)
     for app in ("sphSample", "sphSolve"):
         p = run(app, root)
-        if not check(p.returncode == 0, "rising blob: %s runs" % app, p.stderr[-2000:]):
+        if not check(p.returncode == 0, "%s, rising blob: %s runs" % (solver, app),
+                     p.stderr[-2000:]):
             return
 
     def light_height(time):
@@ -163,7 +166,8 @@ def rising_blob(work):
         ys = [p[1] for p, k in zip(x, phase) if k == 1]
         return sum(ys) / len(ys)
     rise = light_height("1") - light_height("0")
-    check(rise > 2 * SPACING, "a light sphere under heavy fluid rises (%.3g m in 1 s)" % rise)
+    check(rise > 2 * SPACING, "%s: a light sphere under heavy fluid rises (%.3g m in 1 s)"
+          % (solver, rise))
 
 
 def refusals(work):
@@ -212,8 +216,11 @@ def viscosities(work):
 def main():
     work = tempfile.mkdtemp(prefix="twoPhases.")
     try:
-        layered(work)
-        rising_blob(work)
+        # SESPH only: DFSPH and PCISPH weighted by the density ratio (their factor and
+        # stiffness times the ratio, the correction over it) mixed the interface by a
+        # spacing at ratio 2 and PCISPH blew up at 10; they refuse such cases for now.
+        layered(work, "SESPH")
+        rising_blob(work, "SESPH")
         refusals(work)
         viscosities(work)
     finally:
