@@ -12,6 +12,7 @@
 #include <fstream>
 #include <limits>
 #include <mutex>
+#include <new>
 #include <vector>
 
 namespace spindrift::vdb {
@@ -261,6 +262,12 @@ openvdb::FloatGrid::Ptr readFloatGrid(const fs::path& file,
             base = f.readGrid(name);
         }
         f.close();
+    } catch (const std::bad_alloc&) {
+        // A compressed block's size is read from the file and allocated as it stands
+        // (io::bloscFromStream); fuzz_vdb found files claiming 10^18 bytes.
+        throw Error(file.string() +
+                    ": cannot read OpenVDB file: a block claims more memory than this machine "
+                    "has (a corrupt size in the file)");
     } catch (const std::exception& e) {
         // openvdb::Exception, and what the streams and allocations below it throw.
         throw Error(file.string() + ": cannot read OpenVDB file: " + e.what());

@@ -16,6 +16,11 @@ seconds=$2
 here=$(cd "$(dirname "$0")" && pwd)
 source_dir=$(cd "$here/../.." && pwd)
 status=0
+# A huge allocation (a size read from a file) throws std::bad_alloc as in a normal build,
+# which the readers turn into an Error, instead of ASan's allocation-size-too-big report;
+# OpenVDB's own leaks on corrupt files are suppressed (lsan.supp says why).
+export ASAN_OPTIONS="allocator_may_return_null=1${ASAN_OPTIONS:+:$ASAN_OPTIONS}"
+export LSAN_OPTIONS="suppressions=$here/lsan.supp:print_suppressions=0${LSAN_OPTIONS:+:$LSAN_OPTIONS}"
 for target in ${FUZZ_TARGETS:-fuzz_dictionary fuzz_field fuzz_options fuzz_ply fuzz_mesh fuzz_vdb}; do
     exe="$build/fuzz/$target"
     if [ ! -x "$exe" ]; then

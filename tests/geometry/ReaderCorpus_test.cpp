@@ -211,6 +211,11 @@ INSTANTIATE_TEST_SUITE_P(
         std::pair{"rootTilesHuge.vdb",
                   "grid 'surface': a root node of 4294967295 tiles and 1 children needs at least "
                   "73014452219 bytes, more than the grid's"},
+        // fuzz_vdb's finding: a blosc block's size, read from the file and allocated as it
+        // stands by OpenVDB (5.6e18 bytes here), was ASan's allocation-size-too-big.
+        std::pair{"bloscSizeHuge.vdb",
+                  "a block claims more memory than this machine has (a corrupt size in the "
+                  "file)"},
         std::pair{"rootChildrenHuge.vdb",
                   "grid 'surface': a root node of 0 tiles and 4294967295 children needs at "
                   "least 35235911688180 bytes, more than the grid's"}),
