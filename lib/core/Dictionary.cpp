@@ -636,11 +636,16 @@ void Dictionary::write(const fs::path& file, std::string_view className) const {
                 SourceLocation{file.string(), 0}, "",
                 std::string("expected a writable folder, found ") + std::strerror(errno));
         }
+        errno = 0;
         out.write(text.data(), static_cast<std::streamsize>(text.size()));
         out.flush();
         if (!out) {
+            // The system's reason ("No space left on device", "File too large"), as the
+            // field writers give it.
             throw Error::at(SourceLocation{file.string(), 0}, "",
-                            "writing failed (disk full?): the old file is unchanged");
+                            std::string("writing failed (disk full?): ") +
+                                (errno != 0 ? std::strerror(errno) : "the write failed") +
+                                "; the old file is unchanged");
         }
     }
     atomic.commit();

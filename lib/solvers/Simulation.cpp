@@ -481,7 +481,10 @@ int Simulation::run() {
         st.maxSpeed = maxSpeed;
         st.wallTime = secondsSince(stepStart);
         st.clockTime = secondsSince(runStart);
-        info_->write(st);
+        if (const std::string why = info_->write(st); !why.empty()) {
+            log_.warning(info_->path().string(), ": cannot write (", why, "): its rows from time ",
+                         control_.timeName(), " on are missing");
+        }
         log_.info("Time = ", control_.timeName(), "  dt = ", formatNumber("%.3e", dt), " (",
                   limitedBy_, ")  particles = ", st.particles, "  iters = ", st.iterations,
                   "  densityErr = ", formatNumber("%.3f", st.avgDensityError), "% (max ",

@@ -2,7 +2,9 @@
 
 #include "core/Error.h"
 
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <system_error>
 
 namespace spindrift::solvers {
@@ -25,15 +27,21 @@ SolverInfo::SolverInfo(const std::filesystem::path& caseDir, const std::string& 
     out_.flush();
 }
 
-void SolverInfo::write(const StepStats& s) {
+std::string SolverInfo::write(const StepStats& s) {
     // %.10g keeps the time exact enough to tell steps of 1e-6 s apart at t = 1000 s.
     char line[320];
     std::snprintf(line, sizeof line, "%.10g %.6e %ld %.6e %.6e %d %.6e %.6e %.6e %ld %.6e %.6e\n",
                   s.time, s.deltaT, s.particles, s.avgDensityError, s.maxDensityError, s.iterations,
                   s.neighbourSearchTime, s.pressureTime, s.wallTime, s.leaked, s.maxSpeed,
                   s.clockTime);
+    errno = 0;
     out_ << line;
     out_.flush();
+    if (out_ || failed_) {
+        return {};
+    }
+    failed_ = true;
+    return errno != 0 ? std::strerror(errno) : "the write failed";
 }
 
 }  // namespace spindrift::solvers

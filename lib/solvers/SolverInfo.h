@@ -40,7 +40,11 @@ public:
     /// start time). Throws Error when it cannot.
     SolverInfo(const std::filesystem::path& caseDir, const std::string& startTimeName);
 
-    void write(const StepStats& s);
+    /// Appends the step's row. Returns the system's reason ("No space left on device") the
+    /// first time a row cannot be written, so that the caller can say so once; "" else. The
+    /// record is the run's diary, not its result: a full disk stops the run at the next
+    /// time folder, with that folder's error.
+    std::string write(const StepStats& s);
 
     const std::filesystem::path& path() const { return path_; }
 
@@ -50,6 +54,7 @@ public:
 private:
     std::filesystem::path path_;
     std::ofstream out_;
+    bool failed_ = false;
 };
 
 }  // namespace spindrift::solvers

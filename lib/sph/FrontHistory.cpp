@@ -52,23 +52,28 @@ void writeFrontHistory(const Case& run,
             << "# Time front\n"
             << "# [s] [m]\n";
         for (const Instant& t : times) {
-            const std::vector<Vec3> x = readVectorField<Real>(run.setPath(t, set) / "positions");
-            VectorField positions;
-            positions.resize(x.size());
-            for (std::size_t i = 0; i < x.size(); ++i) {
-                positions.set(i, x[i]);
-            }
-            const SurgeFront::Result r = front.measure(positions);
-            if (r.particle < 0) {
-                log.warning("time ", t.name, ": none of the ", x.size(),
-                            " particles has enough neighbours; no front written");
-                continue;
-            }
-            char line[96];
-            std::snprintf(line, sizeof line, "%.10g %.8g\n", t.value, r.front);
-            out << line;
-            log.info("Time = ", t.name, "  front = ", r.front, " m  (", r.counted, " of ", x.size(),
-                     " particles counted)");
+            // A running sphSolve's purgeWrite may remove the time meanwhile: skipped with a
+            // warning (Case::unlessVanished), as every reader of a case does.
+            run.unlessVanished(t, log, [&] {
+                const std::vector<Vec3> x =
+                    readVectorField<Real>(run.setPath(t, set) / "positions");
+                VectorField positions;
+                positions.resize(x.size());
+                for (std::size_t i = 0; i < x.size(); ++i) {
+                    positions.set(i, x[i]);
+                }
+                const SurgeFront::Result r = front.measure(positions);
+                if (r.particle < 0) {
+                    log.warning("time ", t.name, ": none of the ", x.size(),
+                                " particles has enough neighbours; no front written");
+                    return;
+                }
+                char line[96];
+                std::snprintf(line, sizeof line, "%.10g %.8g\n", t.value, r.front);
+                out << line;
+                log.info("Time = ", t.name, "  front = ", r.front, " m  (", r.counted, " of ",
+                         x.size(), " particles counted)");
+            });
         }
         if (!out.flush()) {
             throw Error(file.string() + ": write failed");
