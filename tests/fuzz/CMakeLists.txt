@@ -3,7 +3,7 @@
 #   fuzz_field       the field-file reader (tests/fuzz/fuzz_field.cpp, when present)
 #   fuzz_options     the command-line parser (Args, TimeSelector)
 #   fuzz_ply         the PLY header, direct and general readers
-#   fuzz_mesh        TriangleMesh::load: OBJ, STL, OFF and PLY through assimp and PlyReader
+#   fuzz_mesh        TriangleMesh::load: OBJ and STL through assimp, OFF (readOff), PLY
 #   fuzz_vdb         readFloatGrid on a .vdb file
 # The core library and the geometry readers are compiled a second time with coverage
 # instrumentation and the address and undefined-behaviour sanitizers, so that the fuzzer

@@ -16,10 +16,12 @@ seconds=$2
 here=$(cd "$(dirname "$0")" && pwd)
 source_dir=$(cd "$here/../.." && pwd)
 status=0
-# A huge allocation (a size read from a file) throws std::bad_alloc as in a normal build,
-# which the readers turn into an Error, instead of ASan's allocation-size-too-big report;
-# OpenVDB's own leaks on corrupt files are suppressed (lsan.supp says why).
-export ASAN_OPTIONS="allocator_may_return_null=1${ASAN_OPTIONS:+:$ASAN_OPTIONS}"
+# OpenVDB's own leaks on corrupt files are suppressed (lsan.supp says why). A .vdb whose
+# compressed block claims 64 GB or more still stops fuzz_vdb: OpenVDB allocates the size
+# as it stands, and ASan reports the allocation (even with allocator_may_return_null=1, for
+# operator new with clang 14) where a normal build throws std::bad_alloc, which
+# readFloatGrid turns into an Error; ReaderCorpus_test checks those inputs in the normal
+# build (tests/data/vdb/hostile/*Size*.vdb).
 export LSAN_OPTIONS="suppressions=$here/lsan.supp:print_suppressions=0${LSAN_OPTIONS:+:$LSAN_OPTIONS}"
 for target in ${FUZZ_TARGETS:-fuzz_dictionary fuzz_field fuzz_options fuzz_ply fuzz_mesh fuzz_vdb}; do
     exe="$build/fuzz/$target"

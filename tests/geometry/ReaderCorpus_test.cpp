@@ -216,6 +216,12 @@ INSTANTIATE_TEST_SUITE_P(
         std::pair{"bloscSizeHuge.vdb",
                   "a block claims more memory than this machine has (a corrupt size in the "
                   "file)"},
+        // The second pass's finding: a zip block of 1 TB (its 64 GB blosc sibling,
+        // bloscSize64G.vdb, is only in EveryHostileFileIsAnErrorNamingIt: a machine with more
+        // memory allocates it and then fails on the short read, with OpenVDB's message).
+        std::pair{"zipSize1T.vdb",
+                  "a block claims more memory than this machine has (a corrupt size in the "
+                  "file)"},
         std::pair{"rootChildrenHuge.vdb",
                   "grid 'surface': a root node of 0 tiles and 4294967295 children needs at "
                   "least 35235911688180 bytes, more than the grid's"}),
