@@ -7,7 +7,9 @@
 #
 # METHOD: WCSPH (our SESPH), DFSPH, IISPH, PCISPH, PBF, or DFSPH_volmap (the peer's volume-map
 # walls; ours still runs DFSPH with boundary particles). N: 37 (50,653 fluid particles) or 63
-# (250,047). PEER=0 skips SPlisHSPlasH, OURS=0 skips sphSolve.
+# (250,047). PEER=0 skips SPlisHSPlasH, OURS=0 skips sphSolve. TENSION=GAMMA adds Akinci
+# et al. 2013's surface tension with that coefficient to both (the peer's
+# surfaceTensionMethod 2, our akinci2013 model), to measure what the model costs a step.
 set -euo pipefail
 build=$(cd "$1" && pwd)
 threads=${2:-2}
@@ -26,6 +28,17 @@ scene=dambreak_${scale}_${method}
 if [ "${PEER:-1}" = 1 ]; then
     # The peer writes its boundary sampling cache next to the scene: work on a copy.
     cp -r "$shared/splishsplash" "$work/"
+    if [ -n "${TENSION:-}" ]; then
+        python3 - "$work/splishsplash/scenes/$scene.json" "$TENSION" <<'PY'
+import json, sys
+path, gamma = sys.argv[1], float(sys.argv[2])
+scene = json.load(open(path))
+for m in scene["Materials"]:
+    m["surfaceTensionMethod"] = 2  # the registry's order: None, Becker 2007, Akinci 2013
+    m["surfaceTension"] = gamma
+json.dump(scene, open(path, "w"), indent=2)
+PY
+    fi
     echo "== SPlisHSPlasH $scene, $threads threads, $seconds s simulated"
     ( cd "$work" && /usr/bin/time -f "peer wall %e s, cpu %U s, peak %M kB" \
       env LD_PRELOAD=/usr/lib/x86_64-linux-gnu/libGLdispatch.so.0 OMP_NUM_THREADS="$threads" \

@@ -61,7 +61,8 @@ kernel { type cubicSpline; }                      // support 4r = 2d (SPlisHSPla
 neighbourSearch { type compactHashing; sortInterval 100; }
 boundary { type akinci2012; viscosity 0; }        // no wall friction, as the scene
 viscosity { type laplacian; }
-""",
+""" + (f"models {{ tension {{ type akinci2013; gamma {os.environ['TENSION']}; }} }}\n"
+       if os.environ.get("TENSION") else ""),
     "system/sphSolution": header("sphSolution") + solution + "\n",
     "constant/fluidProperties": header("fluidProperties") +
     "phases (water); water { rho0 1000; nu 0.01; }\n",

@@ -5,6 +5,8 @@ find_program(SPINDRIFT_PYTHON3 NAMES python3)
 
 # spindrift_script_test(NAME TIMEOUT TARGET...): tests/cases/NAME.py run with the bin and
 # source directories, when python3 and every TARGET (the applications it runs) are built.
+# The timeout doubles as ctest's COST, so that on a clean checkout (no recorded timings) the
+# long scripts start first and the short tests fill the other cores beside them.
 function(spindrift_script_test name timeout)
   if(NOT SPINDRIFT_PYTHON3)
     return()
@@ -17,7 +19,7 @@ function(spindrift_script_test name timeout)
   add_test(NAME ${name}
            COMMAND ${SPINDRIFT_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/${name}.py
                    ${CMAKE_BINARY_DIR}/bin ${CMAKE_SOURCE_DIR})
-  set_tests_properties(${name} PROPERTIES TIMEOUT ${timeout})
+  set_tests_properties(${name} PROPERTIES TIMEOUT ${timeout} COST ${timeout})
 endfunction()
 
 # sphToVTK output read by ParaView's own readers (pvpython) and by meshio; skipped (77)
