@@ -54,7 +54,9 @@ double cgroupAvailable() {
             if (!std::isfinite(max)) {
                 return unlimited;
             }
-            return std::max(0.0, max - cgroupValue(dir + "/memory.current"));
+            // An unreadable memory.current counts as nothing used, not as all of it.
+            const double used = cgroupValue(dir + "/memory.current");
+            return std::max(0.0, max - (std::isfinite(used) ? used : 0.0));
         }
     }
     return unlimited;
