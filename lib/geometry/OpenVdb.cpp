@@ -7,6 +7,8 @@
 #include <openvdb/io/GridDescriptor.h>
 
 #include <algorithm>
+#include <array>
+#include <bit>
 #include <cctype>
 #include <cstdint>
 #include <fstream>
@@ -21,12 +23,14 @@ namespace fs = std::filesystem;
 
 namespace {
 
-/// Walks the parts of a .vdb file that tell OpenVDB how much to allocate (string lengths,
-/// metadata sizes, grid offsets, the root node's tile and child counts) and checks each
-/// against the bytes the file has, before OpenVDB reads it: OpenVDB takes them as given,
-/// so that a corrupt length made it allocate gigabytes (a 1.4 GB grid name) or loop for
-/// billions of root tiles. Reads file format versions 222 to 224 (OpenVDB 3 to 12), with
-/// grid offsets, as io::File writes them.
+/// Walks the parts of a .vdb file that tell OpenVDB how much to allocate or read (string
+/// lengths, metadata sizes, grid offsets, the root node's tile and child counts, and in
+/// float trees every node's masks and value blocks) and checks each against the bytes the
+/// file has and the values the node holds, before OpenVDB reads it: OpenVDB takes them as
+/// given, so that a corrupt length made it allocate gigabytes (a 1.4 GB grid name, a 7e18
+/// byte block), loop for billions of root tiles, or read a raw block past its node's buffer.
+/// Reads file format versions 222 to 224 (OpenVDB 3 to 12), with grid offsets, as io::File
+/// writes them.
 class VdbScan {
 public:
     explicit VdbScan(const fs::path& file) : file_(file), in_(file, std::ios::binary) {
@@ -95,7 +99,8 @@ public:
                 }
             }
             in_.seekg(gridPos);
-            grid(name, isFloat && !instance, type != openvdb::FloatGrid::gridType(), endPos);
+            grid(name, isFloat && !instance, type != openvdb::FloatGrid::gridType(), blockPos,
+                 endPos);
             in_.seekg(endPos);
         }
     }
@@ -195,9 +200,13 @@ private:
 
     /// A grid at its gridPos: compression flags, metadata, transform, then (for a float tree
     /// that is not an instance) the root node's counts.
-    void grid(const std::string& name, bool floatTree, bool half, std::int64_t endPos) {
+    void grid(const std::string& name,
+              bool floatTree,
+              bool half,
+              std::int64_t blockPos,
+              std::int64_t endPos) {
         const std::string where = "grid '" + name + "'";
-        (void)read<std::uint32_t>("the compression flags of " + where);
+        compression_ = read<std::uint32_t>("the compression flags of " + where);
         metadata("the metadata of " + where);
         const std::string map = string("the transform of " + where);
         if (!openvdb::math::MapRegistry::isRegistered(map)) {
@@ -213,25 +222,151 @@ private:
             return;
         }
         (void)read<std::int32_t>("the tree of " + where);  // buffer count
-        in_.seekg(half ? 2 : 4, std::ios::cur);            // the background value
+        // The background and the tiles' values are whole floats even in a half-float grid
+        // (RootNode::readTopology reads sizeof(ValueType)); only node values are halves.
+        in_.seekg(4, std::ios::cur);
         const auto tiles = read<std::uint32_t>("the root node of " + where);
         const auto children = read<std::uint32_t>("the root node of " + where);
         // A tile is its origin, value and active flag; a child at least its origin and the
         // two 4096-byte masks of a 32^3 internal node.
-        const std::uint64_t need = std::uint64_t(tiles) * (12 + (half ? 2 : 4) + 1) +
-                                   std::uint64_t(children) * (12 + 2 * 4096);
+        const std::uint64_t need =
+            std::uint64_t(tiles) * (12 + 4 + 1) + std::uint64_t(children) * (12 + 2 * 4096);
         const std::int64_t at = in_.tellg();
-        if (at < 0 || at > endPos || need > std::uint64_t(endPos - at)) {
+        if (at < 0 || at > blockPos || need > std::uint64_t(blockPos - at)) {
             fail(where + ": a root node of " + std::to_string(tiles) + " tiles and " +
                  std::to_string(children) + " children needs at least " + std::to_string(need) +
                  " bytes, more than the grid's");
         }
+        in_.seekg(std::int64_t(tiles) * (12 + 4 + 1), std::ios::cur);
+        tree(where, children, half, blockPos, endPos);
+    }
+
+    /// The nodes of a float tree (5-4-3) below the root's `children`: their masks and value
+    /// blocks in the topology (up to blockPos), then each leaf's mask and values in the
+    /// buffers (up to endPos), in the order OpenVDB reads them. Each block's stored size is
+    /// checked against the values it must hold before OpenVDB reads it: OpenVDB 10 reads a
+    /// raw block of the size the file gives into the node's buffer and compares the sizes
+    /// only afterwards (a heap overflow, found by fuzz_vdb), and allocates a compressed
+    /// block's size as given (up to 7e18 bytes in the fuzzer's files).
+    void tree(const std::string& where,
+              std::uint32_t children,
+              bool half,
+              std::int64_t blockPos,
+              std::int64_t endPos) {
+        std::vector<std::vector<std::uint64_t>> leafMasks;  // in read order
+        std::array<std::int32_t, 3> previous{};
+        for (std::uint32_t c = 0; c < children; ++c) {
+            std::array<std::int32_t, 3> origin{};
+            for (auto& v : origin) {
+                v = read<std::int32_t>("the root node of " + where);
+            }
+            // OpenVDB writes the root's children in order; its buffers follow that order
+            // whatever order the file lists them in, so a file out of order is not one it
+            // wrote (and a repeated origin leaks the first node).
+            if (c > 0 && !(previous < origin)) {
+                fail(where + ": the root node's children are not in order of their origins");
+            }
+            previous = origin;
+            const auto childMask = mask(where, 32 * 32 * 32);
+            const auto valueMask = mask(where, 32 * 32 * 32);
+            values(where, 32 * 32 * 32, valueMask, half, blockPos);
+            for (std::size_t i = 0; i < 32 * 32 * 32; ++i) {
+                if (!bit(childMask, i)) {
+                    continue;
+                }
+                const auto childMask4 = mask(where, 16 * 16 * 16);
+                const auto valueMask4 = mask(where, 16 * 16 * 16);
+                values(where, 16 * 16 * 16, valueMask4, half, blockPos);
+                for (std::size_t k = 0; k < 16 * 16 * 16; ++k) {
+                    if (bit(childMask4, k)) {
+                        leafMasks.push_back(mask(where, 8 * 8 * 8));
+                    }
+                }
+            }
+        }
+        if (in_.tellg() > blockPos) {
+            fail(where + ": its topology runs past the start of its buffers");
+        }
+        in_.seekg(blockPos);
+        for (const auto& leafMask : leafMasks) {
+            if (mask(where, 8 * 8 * 8) != leafMask) {
+                fail(where + ": a leaf's value mask differs from the one in its topology");
+            }
+            values(where, 8 * 8 * 8, leafMask, half, endPos);
+        }
+    }
+
+    std::vector<std::uint64_t> mask(const std::string& where, std::size_t bits) {
+        std::vector<std::uint64_t> words(bits / 64);
+        if (!in_.read(reinterpret_cast<char*>(words.data()), std::streamsize(bits / 8))) {
+            fail("truncated in a node mask of " + where);
+        }
+        return words;
+    }
+
+    static bool bit(const std::vector<std::uint64_t>& m, std::size_t i) {
+        return (m[i / 64] >> (i % 64)) & 1u;
+    }
+
+    /// One io::readCompressedValues block of a node of `count` values: its metadata byte,
+    /// inactive values and selection mask, then the values, raw or in a sized blosc or zip
+    /// chunk, which must end by `end`.
+    void values(const std::string& where,
+                std::size_t count,
+                const std::vector<std::uint64_t>& valueMask,
+                bool half,
+                std::int64_t end) {
+        using namespace openvdb::io;
+        const auto meta = read<std::int8_t>("a node's values in " + where);
+        if (meta < NO_MASK_OR_INACTIVE_VALS || meta > NO_MASK_AND_ALL_VALS) {
+            fail(where + ": a node's values are stored in an unknown way (" +
+                 std::to_string(int(meta)) + ")");
+        }
+        std::int64_t skip = 0;
+        if (meta == NO_MASK_AND_ONE_INACTIVE_VAL || meta == MASK_AND_ONE_INACTIVE_VAL ||
+            meta == MASK_AND_TWO_INACTIVE_VALS) {
+            skip += meta == MASK_AND_TWO_INACTIVE_VALS ? 8 : 4;  // whole floats
+        }
+        if (meta == MASK_AND_NO_INACTIVE_VALS || meta == MASK_AND_ONE_INACTIVE_VAL ||
+            meta == MASK_AND_TWO_INACTIVE_VALS) {
+            skip += std::int64_t(count / 8);  // the selection mask
+        }
+        in_.seekg(skip, std::ios::cur);
+        std::size_t stored = count;
+        if ((compression_ & COMPRESS_ACTIVE_MASK) && meta != NO_MASK_AND_ALL_VALS) {
+            stored = 0;
+            for (const std::uint64_t w : valueMask) {
+                stored += std::size_t(std::popcount(w));
+            }
+        }
+        const std::int64_t bytes = std::int64_t(stored) * (half ? 2 : 4);
+        if (stored == 0 && half) {
+            return;  // HalfReader reads nothing for no values
+        }
+        std::int64_t length = bytes;
+        if (compression_ & (COMPRESS_BLOSC | COMPRESS_ZIP)) {
+            const auto size = read<std::int64_t>("a node's values in " + where);
+            if (size <= 0 && -size != bytes) {
+                fail(where + ": a node's raw block of " + std::to_string(-size) +
+                     " bytes, where its " + std::to_string(stored) + " values take " +
+                     std::to_string(bytes));
+            }
+            length = size <= 0 ? -size : size;
+        }
+        const std::int64_t at = in_.tellg();
+        if (at < 0 || at > end || length > end - at) {
+            fail(where + ": a node's block of " + std::to_string(length) + " bytes at byte " +
+                 std::to_string(at) + " runs past byte " + std::to_string(end) +
+                 ", the end of its part of the file");
+        }
+        in_.seekg(length, std::ios::cur);
     }
 
     fs::path file_;
     std::ifstream in_;
     std::uint64_t size_ = 0;
     std::uint32_t version_ = 0;
+    std::uint32_t compression_ = 0;  ///< of the grid being walked
     std::pair<std::uint32_t, std::uint32_t> library_{0, 0};
 };
 

@@ -16,12 +16,10 @@ seconds=$2
 here=$(cd "$(dirname "$0")" && pwd)
 source_dir=$(cd "$here/../.." && pwd)
 status=0
-# OpenVDB's own leaks on corrupt files are suppressed (lsan.supp says why). A .vdb whose
-# compressed block claims 64 GB or more still stops fuzz_vdb: OpenVDB allocates the size
-# as it stands, and ASan reports the allocation (even with allocator_may_return_null=1, for
-# operator new with clang 14) where a normal build throws std::bad_alloc, which
-# readFloatGrid turns into an Error; ReaderCorpus_test checks those inputs in the normal
-# build (tests/data/vdb/hostile/*Size*.vdb).
+# OpenVDB's own leaks on corrupt files are suppressed (lsan.supp says why). readFloatGrid
+# checks every node block's size before OpenVDB reads it, since OpenVDB allocates the size a
+# file gives (ASan reports such an allocation even with allocator_may_return_null=1, for
+# operator new with clang 14, where a normal build throws std::bad_alloc).
 export LSAN_OPTIONS="suppressions=$here/lsan.supp:print_suppressions=0${LSAN_OPTIONS:+:$LSAN_OPTIONS}"
 for target in ${FUZZ_TARGETS:-fuzz_dictionary fuzz_field fuzz_options fuzz_ply fuzz_mesh fuzz_vdb}; do
     exe="$build/fuzz/$target"

@@ -211,17 +211,18 @@ INSTANTIATE_TEST_SUITE_P(
         std::pair{"rootTilesHuge.vdb",
                   "grid 'surface': a root node of 4294967295 tiles and 1 children needs at least "
                   "73014452219 bytes, more than the grid's"},
-        // fuzz_vdb's finding: a blosc block's size, read from the file and allocated as it
-        // stands by OpenVDB (5.6e18 bytes here), was ASan's allocation-size-too-big.
+        // fuzz_vdb's findings, refused by the walk of the nodes before OpenVDB reads them: a
+        // raw block longer than its node's values (OpenVDB 10 read it into the node's buffer
+        // and compared the sizes afterwards: a heap overflow), and block sizes OpenVDB
+        // allocated as given (5.6e18 bytes, 1 TB).
+        std::pair{"rawBlockLongerThanItsNode.vdb",
+                  "grid 'surface': a node's raw block of 72340172838141952 bytes, where its 0 "
+                  "values take 0"},
         std::pair{"bloscSizeHuge.vdb",
-                  "a block claims more memory than this machine has (a corrupt size in the "
-                  "file)"},
-        // The second pass's finding: a zip block of 1 TB (its 64 GB blosc sibling,
-        // bloscSize64G.vdb, is only in EveryHostileFileIsAnErrorNamingIt: a machine with more
-        // memory allocates it and then fails on the short read, with OpenVDB's message).
-        std::pair{"zipSize1T.vdb",
-                  "a block claims more memory than this machine has (a corrupt size in the "
-                  "file)"},
+                  "grid 'surface': its topology runs past the start of its buffers"},
+        std::pair{"zipSize1TB.vdb",
+                  "grid 'surface': a node's block of 1099511627776 bytes at byte 18788 runs past "
+                  "byte 19869, the end of its part of the file"},
         std::pair{"rootChildrenHuge.vdb",
                   "grid 'surface': a root node of 0 tiles and 4294967295 children needs at "
                   "least 35235911688180 bytes, more than the grid's"}),
