@@ -4,6 +4,7 @@
 // distance grid and surface) and constant/particleProperties.
 #include "core/Args.h"
 #include "core/Case.h"
+#include "core/CaseLock.h"
 #include "core/Log.h"
 #include "geometry/SampleScene.h"
 #include "geometry/SampleWriter.h"
@@ -18,6 +19,9 @@ int main(int argc, char* argv[]) {
     return runApplication(args, [&] {
         Log log(args);
         Case run(args);
+        // sphSample rewrites what sphSolve reads and writes (0/, constant/): it holds
+        // sphSolve's lock, so that neither runs on the case while the other does.
+        const CaseLock lock(run.root(), "sphSolve", &log, "sphSample");
         const Dictionary& sampleDict = run.appDict("system/sampleDict");
         const FluidProperties fluidProperties = run.fluidProperties();
         const Vec3d g = run.gravity(&log);  // orients oceans

@@ -96,7 +96,10 @@ std::string describe(const Holder& h, const std::string& application) {
 
 }  // namespace
 
-CaseLock::CaseLock(const fs::path& caseRoot, const std::string& application, Log* log)
+CaseLock::CaseLock(const fs::path& caseRoot,
+                   const std::string& application,
+                   Log* log,
+                   const std::string& holder)
     : file_(caseRoot / ("." + application + ".lock")) {
     const std::string host = thisHost();
     for (int attempt = 0; fd_ < 0; ++attempt) {
@@ -124,8 +127,8 @@ CaseLock::CaseLock(const fs::path& caseRoot, const std::string& application, Log
                          describe(h, application), " (that process is gone)");
         }
         std::ostringstream record;
-        record << "application " << application << ";\npid         " << ::getpid()
-               << ";\nhost        " << host << ";\nsince       " << now() << ";\n";
+        record << "application " << (holder.empty() ? application : holder) << ";\npid         "
+               << ::getpid() << ";\nhost        " << host << ";\nsince       " << now() << ";\n";
         const std::string text = record.str();
         if (::ftruncate(fd, 0) != 0 ||
             ::pwrite(fd, text.data(), text.size(), 0) != static_cast<ssize_t>(text.size())) {

@@ -31,10 +31,13 @@ class Log;
 class CaseLock {
 public:
     /// Takes the lock of `application` on the case at `caseRoot`. Throws Error when another
-    /// process holds it or the file cannot be made.
+    /// process holds it or the file cannot be made. `holder` names the application in the
+    /// record when it is not `application` itself: sphSample takes sphSolve's lock, since it
+    /// rewrites the solver's inputs (0/, constant/), so that neither runs under the other.
     CaseLock(const std::filesystem::path& caseRoot,
              const std::string& application,
-             Log* log = nullptr);
+             Log* log = nullptr,
+             const std::string& holder = "");
     /// Removes the lock file and releases the lock.
     ~CaseLock();
     CaseLock(const CaseLock&) = delete;

@@ -10,7 +10,7 @@ caseWriters.py:
   exactly its newest 2 times.
 - two sphSolve on one case: the second refuses with one error line naming the holder's
   pid and host and the lock file, and writes nothing; the first runs on undisturbed and
-  removes its lock at the end.
+  removes its lock at the end; sphSample, which rewrites the solver's inputs, refuses too.
 
 Usage: concurrentWriters.py BINDIR SOURCEDIR
 """
@@ -111,6 +111,11 @@ def two_solvers(bindir, source, tmp):
           "a second sphSolve refuses in one line naming the holder's pid, host and lock file",
           "exit %d, first running %s:\n%s\nexpected: %s" % (code, running, err, pattern))
     check("Written time" not in out, "the second sphSolve writes nothing", out)
+    # sphSample rewrites the solver's inputs: it refuses too, naming the running sphSolve.
+    code, out, err = run(bindir, "sphSample", "-case", root)
+    check(first.poll() is None and code == 1 and re.search(
+        r"sphSample: error: %s: locked by sphSolve pid %d on host " % (re.escape(root), first.pid),
+        err) is not None, "sphSample on a running case refuses, naming the sphSolve", err)
     first.wait()
     log.close()
     written = re.findall(r"^Written time (\S+)$", open(log.name).read(), flags=re.M)
