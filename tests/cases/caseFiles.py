@@ -1,8 +1,28 @@
 """Reading and editing case files in the script tests: field files (ascii or binary, as
-sphSample and sphSolve write them), binary PLY meshes (sphSurface), dictionary blocks."""
+sphSample and sphSolve write them), binary PLY meshes (sphSurface), dictionary blocks, and
+clean copies of the tutorials."""
 import math
+import os
 import re
+import shutil
 import struct
+
+
+def copy_tutorial(source, name, dest):
+    """tutorials/`name` of the source tree copied to `dest` as the repository has it: what
+    a run of it wrote (`make demo` runs damBreak in place before `make test`) is left out,
+    so that a test never restarts from the demo's last time."""
+    root = os.path.join(source, "tutorials", name)
+
+    def written(folder, names):
+        relative = os.path.relpath(folder, root)
+        if relative == ".":
+            return [n for n in names if re.match(r"^[0-9]", n) or n.startswith("log.") or
+                    n.startswith(".") or n in ("postProcessing", "VTK")]
+        if relative == "constant":
+            return [n for n in names if n in ("boundary", "particleProperties")]
+        return []
+    shutil.copytree(root, dest, ignore=written)
 
 
 def read_field(path):

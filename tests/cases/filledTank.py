@@ -22,7 +22,7 @@ import sys
 import tempfile
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from caseFiles import swap_block  # noqa: E402
+from caseFiles import copy_tutorial, swap_block  # noqa: E402
 from checklist import Checklist  # noqa: E402
 
 check = Checklist()
@@ -81,7 +81,7 @@ def filled_region(tank):
 
 
 def make_case(root, source, tank, fluid, solver, end_time, **sampling):
-    shutil.copytree(os.path.join(source, "tutorials", "damBreak"), root)
+    copy_tutorial(source, "damBreak", root)
     os.makedirs(os.path.join(root, "constant", "geometry"), exist_ok=True)
     with open(os.path.join(root, "constant", "geometry", "tank.stl"), "w") as f:
         f.write(cube_stl(0.0, 0.6))

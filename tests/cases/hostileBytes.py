@@ -17,6 +17,7 @@ import sys
 import tempfile
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from caseFiles import copy_tutorial  # noqa: E402
 from checklist import Checklist  # noqa: E402
 
 BIN, SOURCE = os.path.abspath(sys.argv[1]), os.path.abspath(sys.argv[2])
@@ -52,7 +53,7 @@ def raw_controls(data):
 def main():
     with tempfile.TemporaryDirectory(prefix="hostileBytes.") as tmp:
         case = os.path.join(tmp, "damBreak")
-        shutil.copytree(os.path.join(SOURCE, "tutorials", "damBreak"), case)
+        copy_tutorial(SOURCE, "damBreak", case)
         p = run(case, "sphSample")
         if p.returncode != 0:
             sys.exit("sphSample failed:\n" + p.stderr.decode(errors="replace")[-2000:])

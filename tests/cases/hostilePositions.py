@@ -15,6 +15,9 @@ import subprocess
 import sys
 import tempfile
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from caseFiles import copy_tutorial  # noqa: E402
+
 BIN, SOURCE = os.path.abspath(sys.argv[1]), os.path.abspath(sys.argv[2])
 failures = []
 passes = 0
@@ -69,7 +72,7 @@ def write_binary_positions(path, points):
 def main():
     with tempfile.TemporaryDirectory(prefix="hostilePositions.") as tmp:
         case = os.path.join(tmp, "damBreak")
-        shutil.copytree(os.path.join(SOURCE, "tutorials", "damBreak"), case)
+        copy_tutorial(SOURCE, "damBreak", case)
         p = run(case, "sphSample")
         if p.returncode != 0:
             sys.exit("sphSample failed:\n" + p.stdout[-2000:] + p.stderr[-2000:])

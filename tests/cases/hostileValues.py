@@ -16,6 +16,7 @@ import sys
 import tempfile
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from caseFiles import copy_tutorial  # noqa: E402
 from checklist import Checklist  # noqa: E402
 
 BIN, SOURCE = os.path.abspath(sys.argv[1]), os.path.abspath(sys.argv[2])
@@ -104,7 +105,7 @@ def run(case, app):
 def main():
     with tempfile.TemporaryDirectory(prefix="hostileValues.") as tmp:
         base = os.path.join(tmp, "base")
-        shutil.copytree(os.path.join(SOURCE, "tutorials", "damBreak"), base)
+        copy_tutorial(SOURCE, "damBreak", base)
         control = os.path.join(base, "system", "controlDict")
         text = re.sub(r"^endTime .*", "endTime 0.4;", open(control).read(), flags=re.M)
         with open(control, "w") as f:

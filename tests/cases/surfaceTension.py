@@ -21,7 +21,7 @@ import sys
 import tempfile
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from caseFiles import read_field, sphericity, swap_block  # noqa: E402
+from caseFiles import copy_tutorial, read_field, sphericity, swap_block  # noqa: E402
 from checklist import Checklist  # noqa: E402
 
 BIN, SOURCE = os.path.abspath(sys.argv[1]), os.path.abspath(sys.argv[2])
@@ -41,7 +41,7 @@ def edit(path, pattern, replacement):
 def make_case(root, fluid, walls, gravity, tension, solver, end_time):
     """The damBreak tutorial with `fluid` (a shape) in an open domain, `walls` (a
     boundaries block or ""), `gravity`, the tension model (or None) and `solver`."""
-    shutil.copytree(os.path.join(SOURCE, "tutorials", "damBreak"), root)
+    copy_tutorial(SOURCE, "damBreak", root)
     sample = os.path.join(root, "system", "sampleDict")
     edit(sample, r"^particleSpacing 0\.05;", "particleSpacing %g;" % SPACING)
     edit(sample, r"^domain\s*\{.*?\}", "domain { min (-0.2 -0.05 -0.2); max (0.2 0.3 0.2); }")
@@ -70,8 +70,10 @@ def make_case(root, fluid, walls, gravity, tension, solver, end_time):
 
 
 def run(app, root, *args):
-    p = subprocess.run([os.path.join(BIN, app), "-case", root, "-noBanner"] + list(args),
-                       capture_output=True, text=True, timeout=600)
+    # One thread: ctest runs tests side by side, and OpenMP threads that wait on a
+    # descheduled partner make a loaded machine many times slower.
+    p = subprocess.run([os.path.join(BIN, app), "-case", root, "-noBanner", "-threads", "1"]
+                       + list(args), capture_output=True, text=True, timeout=600)
     if p.returncode != 0:
         print(p.stdout[-1500:] + p.stderr[-1500:])
     return p

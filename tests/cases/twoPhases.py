@@ -73,7 +73,8 @@ timePrecision 6; runTimeModifiable false;
 
 
 def run(app, root):
-    p = subprocess.run([os.path.join(BIN, app), "-case", root, "-noBanner"],
+    # One thread: ctest runs tests side by side (see surfaceTension.py).
+    p = subprocess.run([os.path.join(BIN, app), "-case", root, "-noBanner", "-threads", "1"],
                        capture_output=True, text=True, timeout=600)
     return p
 

@@ -13,13 +13,12 @@ usage: waveTank.py <bin dir> <source dir>
 import math
 import os
 import re
-import shutil
 import subprocess
 import sys
 import tempfile
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from caseFiles import field_values  # noqa: E402
+from caseFiles import copy_tutorial, field_values  # noqa: E402
 
 BIN, SOURCE = os.path.abspath(sys.argv[1]), os.path.abspath(sys.argv[2])
 failures = []
@@ -66,7 +65,7 @@ def set_entry(path, key, value):
 
 
 def make_case(case):
-    shutil.copytree(os.path.join(SOURCE, "tutorials", "waveTank"), case)
+    copy_tutorial(SOURCE, "waveTank", case)
     system = os.path.join(case, "system")
     set_entry(os.path.join(system, "sampleDict"), "particleSpacing", str(SPACING))
     set_entry(os.path.join(system, "controlDict"), "endTime", str(END_TIME))
