@@ -120,6 +120,7 @@ TriangleMesh readOff(const std::filesystem::path& file) {
                                    in.number<float>(w[1], "a coordinate"),
                                    in.number<float>(w[2], "a coordinate"));
     }
+    std::vector<int> index;  // one face's corners, reused
     for (long f = 0; f < faces; ++f) {
         const auto w = in.words("every face");
         const long corners = in.number<long>(w[0], "a corner count");
@@ -127,7 +128,7 @@ TriangleMesh readOff(const std::filesystem::path& file) {
             in.fail(in.line(), "a face of " + std::string(w[0]) + " corners lists " +
                                    std::to_string(w.size() - 1) + " numbers");
         }
-        std::vector<int> index(static_cast<std::size_t>(corners));
+        index.resize(static_cast<std::size_t>(corners));
         for (long c = 0; c < corners; ++c) {
             const long i = in.number<long>(w[std::size_t(c) + 1], "a vertex index");
             if (i < 0 || i >= vertices) {

@@ -3,7 +3,6 @@
 #include "core/Parallel.h"
 
 #include <cmath>
-#include <numbers>
 #include <sstream>
 
 namespace spindrift::models {
@@ -21,24 +20,6 @@ AkinciSurfaceTension::AkinciSurfaceTension(const Dictionary& dict)
     , beta_(static_cast<Real>(
           dict.getCheckOrDefault<double>("beta", 0.0, finiteNonNegative, "a number >= 0"))) {}
 
-Real AkinciSurfaceTension::cohesion(Real r, Real H) {
-    if (!(r > 0) || r > H) {
-        return 0;
-    }
-    const Real H3 = H * H * H;
-    const Real scale = Real(32) / (std::numbers::pi_v<Real> * H3 * H3 * H3);
-    const Real t = (H - r) * (H - r) * (H - r) * r * r * r;
-    return scale * (2 * r > H ? t : 2 * t - H3 * H3 / 64);
-}
-
-Real AkinciSurfaceTension::adhesion(Real r, Real H) {
-    if (2 * r <= H || r > H) {
-        return 0;
-    }
-    const Real inner = -4 * r * r / H + 6 * r - 2 * H;
-    return Real(0.007) / std::pow(H, Real(3.25)) * std::pow(std::max(inner, Real(0)), Real(0.25));
-}
-
 template <class K>
 void AkinciSurfaceTension::apply(const K& k,
                                  const FluidView& view,
@@ -46,6 +27,7 @@ void AkinciSurfaceTension::apply(const K& k,
                                  sph::VectorField& a) const {
     const auto n = static_cast<std::int64_t>(view.fluid.size());
     const Real H = k.support();
+    const AkinciSplines spline(H);
     const Real m = view.mass;
     const Real rho0 = view.restDensity;
     const auto& x = view.fluid.positions();
@@ -95,7 +77,7 @@ void AkinciSurfaceTension::apply(const K& k,
                 continue;
             }
             // a_i = F_i / m_i: cohesion m_j C(r) along the unit x_ij, curvature n_i - n_j.
-            const Real c = m * cohesion(r, H) / r;
+            const Real c = m * spline.cohesion(r) / r;
             const Real Kij = 2 * rho0 / (rho[i] + rho[j]);
             sx += Kij * (c * dx + (nxi - NX[j]));
             sy += Kij * (c * dy + (nyi - NY[j]));
@@ -109,7 +91,7 @@ void AkinciSurfaceTension::apply(const K& k,
                 const Real dx = xi - BX[b], dy = yi - BY[b], dz = zi - BZ[b];
                 const Real r = std::sqrt(dx * dx + dy * dy + dz * dz);
                 if (r > 0) {
-                    const Real f = psi[b] * adhesion(r, H) / r;
+                    const Real f = psi[b] * spline.adhesion(r) / r;
                     bx += f * dx;
                     by += f * dy;
                     bz += f * dz;

@@ -2,7 +2,38 @@
 
 #include "models/FluidModel.h"
 
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
 namespace spindrift::models {
+
+/// Akinci's cohesion spline C(r) (1/m^3) and adhesion spline A(r) for support H, with their
+/// constants formed once per sweep rather than once per pair (A's H^3.25 is a pow).
+struct AkinciSplines {
+    explicit AkinciSplines(Real support)
+        : H(support)
+        , H3(support * support * support)
+        , cohesionScale(Real(32) / (std::numbers::pi_v<Real> * H3 * H3 * H3))
+        , adhesionScale(Real(0.007) / std::pow(support, Real(3.25))) {}
+
+    Real cohesion(Real r) const {
+        if (!(r > 0) || r > H) {
+            return 0;
+        }
+        const Real t = (H - r) * (H - r) * (H - r) * r * r * r;
+        return cohesionScale * (2 * r > H ? t : 2 * t - H3 * H3 / 64);
+    }
+    Real adhesion(Real r) const {
+        if (2 * r <= H || r > H) {
+            return 0;
+        }
+        const Real inner = -4 * r * r / H + 6 * r - 2 * H;
+        return adhesionScale * std::pow(std::max(inner, Real(0)), Real(0.25));
+    }
+
+    Real H, H3, cohesionScale, adhesionScale;
+};
 
 /// Surface tension and adhesion of Akinci, Akinci and Teschner 2013 ("Versatile surface
 /// tension and adhesion for SPH fluids"; the survey's section 6.3). Between fluid particles
@@ -45,11 +76,6 @@ public:
                           std::span<const Real> rho,
                           sph::VectorField& a) const override;
     std::string describe() const override;
-
-    /// Akinci's cohesion spline C(r) for support H (1/m^9 times m^6: 1/m^3).
-    static Real cohesion(Real r, Real H);
-    /// Akinci's adhesion spline A(r) for support H.
-    static Real adhesion(Real r, Real H);
 
 private:
     template <class K>

@@ -17,6 +17,7 @@
 #include <cmath>
 #include <csignal>
 #include <cstdio>
+#include <numbers>
 #include <sstream>
 
 namespace spindrift::solvers {
@@ -169,7 +170,7 @@ void requireNeighbourMemory(const Dictionary& schemes,
                             double volume,
                             std::size_t fluid,
                             std::size_t boundary) {
-    const double ball = 4.0 / 3.0 * 3.14159265358979 * support * support * support / volume;
+    const double ball = 4.0 / 3.0 * std::numbers::pi * support * support * support / volume;
     const double perParticle = std::min(ball, double(fluid + boundary));
     const double pairs = double(fluid) * perParticle;
     const char* key = schemes.found("support") ? "support" : schemes.found("h") ? "h" : "";

@@ -94,13 +94,7 @@ endif()
 # tutorials/damBreakMartinMoyce by its own Allrun in a temporary copy at a/12, to T = 3.7:
 # Z(0) = 1, the front only advances, and within 12% of Martin & Moyce (1952) at every
 # experimental T <= 3.5 (the bound is defended in the script).
-if(TARGET sphSample AND TARGET sphSolve AND TARGET sphFront AND TARGET sphDictionary
-   AND SPINDRIFT_PYTHON3)
-  add_test(NAME damBreakMartinMoyce
-           COMMAND ${SPINDRIFT_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/damBreakMartinMoyce.py
-                   ${CMAKE_BINARY_DIR}/bin ${CMAKE_SOURCE_DIR})
-  set_tests_properties(damBreakMartinMoyce PROPERTIES TIMEOUT 300)
-endif()
+spindrift_script_test(damBreakMartinMoyce 300 sphSample sphSolve sphFront sphDictionary)
 
 # The waveTank tutorial at 1.6x its spacing, cut to 1.2 s, in a temporary directory:
 # its own Allrun (sphSample to sphRender and sphToVTK, small frames); a frame and a VTK
@@ -117,32 +111,17 @@ endif()
 # A position of inf, nan or 1e30 (ascii and binary) in a time folder: sphSolve, sphSurface,
 # sphFoam, sphToVTK and sphRender each refuse it in one line naming the file and particle,
 # exit status 1, never a signal (issue 16).
-if(TARGET sphSample AND TARGET sphSolve AND TARGET sphSurface AND TARGET sphFoam
-   AND TARGET sphRender AND TARGET sphToVTK AND SPINDRIFT_PYTHON3)
-  add_test(NAME hostilePositions
-           COMMAND ${SPINDRIFT_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/hostilePositions.py
-                   ${CMAKE_BINARY_DIR}/bin ${CMAKE_SOURCE_DIR})
-  set_tests_properties(hostilePositions PROPERTIES TIMEOUT 120)
-endif()
+spindrift_script_test(hostilePositions 120 sphSample sphSolve sphSurface sphFoam sphRender
+                      sphToVTK)
 
 # Control bytes and bytes that are not UTF-8 in a dictionary key reach no terminal raw: each
 # application's one error line spells them as \xNN (issue 16).
-if(SPINDRIFT_PYTHON3)
-  add_test(NAME hostileBytes
-           COMMAND ${SPINDRIFT_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/hostileBytes.py
-                   ${CMAKE_BINARY_DIR}/bin ${CMAKE_SOURCE_DIR})
-  set_tests_properties(hostileBytes PROPERTIES TIMEOUT 120)
-endif()
+spindrift_script_test(hostileBytes 120 sphSample sphSolve sphSurface sphFoam sphRender)
 
 # Numbers that parse but mean nothing for their key (non-finite, outside the key's range, an
 # end before the start, 4e7 time folders) are one error line with file:line, key, range
 # and value, for every application (issue 16).
-if(SPINDRIFT_PYTHON3)
-  add_test(NAME hostileValues
-           COMMAND ${SPINDRIFT_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/hostileValues.py
-                   ${CMAKE_BINARY_DIR}/bin ${CMAKE_SOURCE_DIR})
-  set_tests_properties(hostileValues PROPERTIES TIMEOUT 180)
-endif()
+spindrift_script_test(hostileValues 180 sphSample sphSolve sphSurface sphFoam sphRender)
 
 # The damBreak tutorial's Allrun (make demo) cut to 0.16 s in a copy, sample to rendered
 # PNGs and VTK/, and every .pvd series it writes opened with ParaView's PVDReader: every

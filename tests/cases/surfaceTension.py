@@ -122,6 +122,8 @@ def main():
                 check(before < 0.9 and after > 0.98,
                       "%s: the cube pulls itself into a sphere (sphericity %.3f -> %.3f)"
                       % (name, before, after))
+                # The pair forces cancel but for float rounding (measured below 1e-6 m); a
+                # tenth of a spacing would be a net force on the drop.
                 drift = math.dist(centre(positions(root, "0")), centre(positions(root, "0.5")))
                 check(drift < 0.1 * SPACING, "%s: its centre of mass stays (moved %.2g m)"
                       % (name, drift))
@@ -143,6 +145,8 @@ def main():
                 print("beta %g: footprint radius %.4f m, height %.4f m, contact angle %.0f deg"
                       % ((beta,) + caps[-1]))
         if len(caps) == 3:
+            # Measured 50, 44 and 33 degrees: a spacing more or less of footprint moves the
+            # cap estimate by about 5 degrees, so the strongest adhesion must take 15 off.
             check(caps[0][0] < caps[1][0] < caps[2][0] and caps[0][2] > caps[2][2] + 15,
                   "stronger adhesion spreads the drop wider, with a smaller contact angle")
     finally:

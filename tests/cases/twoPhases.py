@@ -128,16 +128,24 @@ def layered(work, solver):
         speed, gaps, heights, worst = got
         name = "%s, ratio %g" % (solver, ratio)
         scale = math.sqrt(9.81 * DEPTH)
+        # Measured 1.2-1.3% against one fluid's 1.4%: the phases may be at most 30% noisier
+        # than one fluid in the same tank (plus 0.1% of sqrt(g H) where that one is nearly
+        # still), and never above 1.5% (the 1% is below what one fluid reaches here).
         check(speed < 1.3 * reference[0] + 0.001 * scale and speed < 0.015 * scale,
               "%s: at rest as one fluid is, mean speed %.2g%% of sqrt(g H) (one fluid: "
               "%.2g%%)" % (name, 100 * speed / scale, 100 * reference[0] / scale))
+        # Neighbouring lattice layers are one spacing apart: under half a spacing the phases
+        # interpenetrate, over one and a half a void has opened (the plain formulation's gap).
         check(0.5 < min(gaps) and max(gaps) < 1.5,
               "%s: layered without a gap: in every column the lowest light particle %.2f to "
               "%.2f spacings above the highest heavy one" % (name, min(gaps), max(gaps)))
         mean = sum(heights) / len(heights)
         spread = math.sqrt(sum((h - mean) ** 2 for h in heights) / len(heights))
+        # Measured 0.20 at both ratios (one fluid's two labels mix: 1.3); 0.3 is the margin.
         check(spread < 0.3, "%s: the interface flat (its height's deviation over the columns "
               "%.2f spacings)" % (name, spread))
+        # Measured 0.12%, the solver's own density error; the plain formulation would be off
+        # by a large part of the ratio at the interface (half the density at ratio 2).
         check(worst < 0.03, "%s: each interface particle at its own phase's density (within "
               "%.2g%%; the plain formulation is off by the ratio there)" % (name, 100 * worst))
 
@@ -166,6 +174,8 @@ def rising_blob(work, solver):
         phase = field_values(os.path.join(d, "phase"))
         ys = [p[1] for p, k in zip(x, phase) if k == 1]
         return sum(ys) / len(ys)
+    # Measured 5.8 cm; two spacings (4 cm) stand well clear of the centimetre the centre
+    # moves while the start settles.
     rise = light_height("1") - light_height("0")
     check(rise > 2 * SPACING, "%s: a light sphere under heavy fluid rises (%.3g m in 1 s)"
           % (solver, rise))
@@ -208,6 +218,9 @@ def viscosities(work):
         phase = field_values(os.path.join(d, "phase"))
         w = [v[0] for v, q in zip(u, phase) if q == k]
         return max(w) - min(w)
+    # nu 1e-6 diffuses the shear over 10^4 s, so the thin cube keeps it but for XSPH's
+    # smoothing (> 0.9); the thick one's L^2 / nu is 1 s, so after 0.1 s it has clearly lost
+    # more (measured 0.94 and 0.62).
     kept = [spread("0.1", k) / spread("0", k) for k in (0, 1)]
     check(kept[0] > 0.9 and kept[1] < 0.7 * kept[0],
           "two viscosities in one case: each phase keeps its own share of the shear "

@@ -17,28 +17,28 @@ constexpr Real kH = 0.2f;
 TEST(AkinciSurfaceTension, CohesionSplineIsContinuousRepulsiveNearAndZeroBeyondSupport) {
     const Real half = kH / 2;
     // The two pieces meet at H/2 (to float rounding of the 1/H^9 scale).
-    EXPECT_NEAR(AkinciSurfaceTension::cohesion(half * (1 - 1e-5f), kH),
-                AkinciSurfaceTension::cohesion(half * (1 + 1e-5f), kH),
-                1e-4 * AkinciSurfaceTension::cohesion(half, kH));
+    EXPECT_NEAR(AkinciSplines(kH).cohesion(half * (1 - 1e-5f)),
+                AkinciSplines(kH).cohesion(half * (1 + 1e-5f)),
+                1e-4 * AkinciSplines(kH).cohesion(half));
     // Close particles repel (C < 0), those near H attract (C > 0), none beyond H.
-    EXPECT_LT(AkinciSurfaceTension::cohesion(0.05f * kH, kH), 0);
-    EXPECT_GT(AkinciSurfaceTension::cohesion(0.7f * kH, kH), 0);
-    EXPECT_EQ(AkinciSurfaceTension::cohesion(1.01f * kH, kH), 0);
+    EXPECT_LT(AkinciSplines(kH).cohesion(0.05f * kH), 0);
+    EXPECT_GT(AkinciSplines(kH).cohesion(0.7f * kH), 0);
+    EXPECT_EQ(AkinciSplines(kH).cohesion(1.01f * kH), 0);
     // The paper's closed form at r = 3H/4: 32/(pi H^9) (H/4)^3 (3H/4)^3.
     const Real r = 0.75f * kH;
     const double expected = 32.0 / (std::numbers::pi * std::pow(double(kH), 9)) *
                             std::pow(0.25 * kH, 3) * std::pow(0.75 * kH, 3);
-    EXPECT_NEAR(AkinciSurfaceTension::cohesion(r, kH), expected, 1e-5 * expected);
+    EXPECT_NEAR(AkinciSplines(kH).cohesion(r), expected, 1e-5 * expected);
 }
 
 TEST(AkinciSurfaceTension, AdhesionSplineLivesOnTheOuterHalfOfTheSupport) {
-    EXPECT_EQ(AkinciSurfaceTension::adhesion(0.4f * kH, kH), 0);
-    EXPECT_EQ(AkinciSurfaceTension::adhesion(1.1f * kH, kH), 0);
+    EXPECT_EQ(AkinciSplines(kH).adhesion(0.4f * kH), 0);
+    EXPECT_EQ(AkinciSplines(kH).adhesion(1.1f * kH), 0);
     // Its peak is at 3H/4, where the root's argument is H/4.
     const double peak = 0.007 / std::pow(double(kH), 3.25) * std::pow(0.25 * kH, 0.25);
-    EXPECT_NEAR(AkinciSurfaceTension::adhesion(0.75f * kH, kH), peak, 1e-5 * peak);
-    EXPECT_LT(AkinciSurfaceTension::adhesion(0.6f * kH, kH), peak);
-    EXPECT_LT(AkinciSurfaceTension::adhesion(0.9f * kH, kH), peak);
+    EXPECT_NEAR(AkinciSplines(kH).adhesion(0.75f * kH), peak, 1e-5 * peak);
+    EXPECT_LT(AkinciSplines(kH).adhesion(0.6f * kH), peak);
+    EXPECT_LT(AkinciSplines(kH).adhesion(0.9f * kH), peak);
 }
 
 // The block has d = 0.1 m and support 2d = kH.
