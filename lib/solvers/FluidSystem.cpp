@@ -56,6 +56,12 @@ void FluidSettings::readSchemes(const Dictionary& schemes) {
         viscosity =
             v->getChoiceOrDefault<bool>("type", true, {{"laplacian", true}, {"none", false}});
     }
+    if (const Dictionary* m = schemes.findDict("multiphase")) {
+        phaseFormulation = m->getChoiceOrDefault<PhaseFormulation>(
+            "formulation", PhaseFormulation::numberDensity,
+            {{"numberDensity", PhaseFormulation::numberDensity},
+             {"plain", PhaseFormulation::plain}});
+    }
 }
 
 FluidSystem::FluidSystem(sph::ParticleSet fluid,
@@ -243,6 +249,26 @@ template <class K>
 void FluidSystem::densities(const K& k, std::vector<Real>& rho) const {
     const PairView pv = pairs();
     rho.resize(fluid_.size());
+    if (plainPhases_) {
+        // sum_j m_j W_ij over phase i's ratio (the reference measure the solvers work in);
+        // the walls take phase i's rest density, so their psi_b W_ib stays as it is.
+        const Index* phase = fluid_.label("phase").data();
+        const Real* ratio = densityRatio_.data();
+        const Real m = mass();
+        parallelFor(0, size(), [&](std::int64_t i) {
+            const Real own = ratio[phase[i]];
+            Real sum = own * k.W0();
+            pv.forFluid(i,
+                        [&](const NeighbourPair& ij) { sum += ratio[phase[ij.j]] * k.W(ij.r()); });
+            Real value = m * sum / own;
+            if (pv.coupled) {
+                pv.forWalls(i,
+                            [&](const NeighbourPair& ib) { value += pv.psi[ib.j] * k.W(ib.r()); });
+            }
+            rho[i] = value;
+        });
+        return;
+    }
     parallelFor(0, size(), [&](std::int64_t i) { rho[i] = pv.density(i, k); });
 }
 
@@ -260,6 +286,7 @@ void FluidSystem::setUpPhases() {
         }
     }
     const Real on = settings_.viscosity ? kViscosityFactor : 0;
+    plainPhases_ = settings_.phaseFormulation == PhaseFormulation::plain;
     densityRatio_.resize(np);
     pairViscosity_.resize(np * np);
     wallViscosity_.resize(np);
@@ -305,16 +332,23 @@ void FluidSystem::accelerations(const K& k,
     const Vec3 g = gravity();
     const std::int64_t n = size();
     // Multiphase: each particle's phase selects its row of pair viscosities and its
-    // inverse density ratio, which scales its pressure acceleration.
+    // inverse density ratio, which scales its pressure acceleration (number density); the
+    // plain formulation weights each neighbour by its own mass instead.
     const Index* phase = Multiphase ? fluid_.label("phase").data() : nullptr;
     const std::size_t np = densityRatio_.size();
+    const Real* ratio = densityRatio_.data();
+    const bool plain = Multiphase && plainPhases_;
     const bool anyViscosity = Multiphase ? settings_.viscosity : nuFluid > 0;
-    // p_j / rho_j^2 once per particle rather than once per pair.
+    // p_j / rho_j^2 once per particle rather than once per pair (plain: the true density,
+    // the ratio times the reference-measured one).
     const Real* q = nullptr;
     if constexpr (WithPressure) {
         scratch_.resize(fluid_.size());
         Real* out = scratch_.data();
-        parallelFor(0, n, [&](std::int64_t i) { out[i] = (*p)[i] / (rho[i] * rho[i]); });
+        parallelFor(0, n, [&](std::int64_t i) {
+            const Real r = plain ? rho[i] * ratio[phase[i]] : rho[i];
+            out[i] = (*p)[i] / (r * r);
+        });
         q = out;
     }
     a.resize(fluid_.size());
@@ -326,12 +360,16 @@ void FluidSystem::accelerations(const K& k,
         if constexpr (WithPressure) {
             qi = q[i];
         }
-        Real inverseRatio = 1;
+        // -(pairScale m w_j (q_i + q_j) + wallScale 2 q_i psi_b) grad W: number density
+        // pairScale = wallScale = 1 / ratio_i, w_j = 1; plain pairScale = 1, w_j = ratio_j,
+        // and the mirrored wall takes phase i's density, wallScale = ratio_i.
+        Real pairScale = 1, wallScale = 1;
         const Real* nuRow = nullptr;
         Real nuWallI = nuWall;
         if constexpr (Multiphase) {
             const auto pi = static_cast<std::size_t>(phase[i]);
-            inverseRatio = 1 / densityRatio_[pi];
+            pairScale = plain ? Real(1) : 1 / ratio[pi];
+            wallScale = plain ? ratio[pi] : 1 / ratio[pi];
             nuRow = pairViscosity_.data() + pi * np;
             nuWallI = wallViscosity_[pi];
         }
@@ -364,7 +402,11 @@ void FluidSystem::accelerations(const K& k,
                 }
                 Real c = nu * (m / rho[ij.j]) * viscous;
                 if constexpr (WithPressure) {
-                    c -= inverseRatio * m * (qi + q[ij.j]);
+                    Real w = 1;
+                    if constexpr (Multiphase) {
+                        w = plain ? ratio[phase[ij.j]] : Real(1);
+                    }
+                    c -= pairScale * m * w * (qi + q[ij.j]);
                 }
                 return c;
             });
@@ -380,7 +422,7 @@ void FluidSystem::accelerations(const K& k,
             addGradientSum(wallPairs, [&](const NeighbourPair& ib, Real viscous) {
                 Real c = nuWallI * pv.volume[ib.j] * viscous;
                 if constexpr (WithPressure) {
-                    c -= inverseRatio * 2 * qi * pv.psi[ib.j];
+                    c -= wallScale * 2 * qi * pv.psi[ib.j];
                 }
                 return c;
             });
@@ -391,8 +433,8 @@ void FluidSystem::accelerations(const K& k,
                 if (ib.r2 >= r0 * r0 || ib.r2 <= 0) {
                     return;
                 }
-                const Real ratio = r0 / ib.r();
-                const Real f = D * (std::pow(ratio, p1) - std::pow(ratio, p2)) / ib.r2;
+                const Real reach = r0 / ib.r();
+                const Real f = D * (std::pow(reach, p1) - std::pow(reach, p2)) / ib.r2;
                 ax += f * ib.dx;
                 ay += f * ib.dy;
                 az += f * ib.dz;
@@ -488,20 +530,33 @@ void FluidSystem::pressure(const K& k,
     const PairView pv = pairs();
     const Real m = mass();
     const std::int64_t n = size();
-    scratch_.resize(fluid_.size());
-    Real* q = scratch_.data();
-    parallelFor(0, n, [&](std::int64_t i) { q[i] = p[i] / (rho[i] * rho[i]); });
     const Real* ratio = multiphase() ? densityRatio_.data() : nullptr;
     const Index* phase = ratio ? fluid_.label("phase").data() : nullptr;
+    const bool plain = ratio && plainPhases_;
+    scratch_.resize(fluid_.size());
+    Real* q = scratch_.data();
+    // As accelerations(): plain divides by the true density and weights by mass.
+    parallelFor(0, n, [&](std::int64_t i) {
+        const Real r = plain ? rho[i] * ratio[phase[i]] : rho[i];
+        q[i] = p[i] / (r * r);
+    });
     Real *AX = a.x(), *AY = a.y(), *AZ = a.z();
     parallelFor(0, n, [&](std::int64_t i) {
         const Real qi = q[i];
         Real sx, sy, sz;
-        pv.fluidGradientSum(
-            i, k, m, [&](const NeighbourPair& ij, Real) { return qi + q[ij.j]; }, sx, sy, sz);
-        // Mirrored: p_b = p_i and rho_b = rho_i, so the symmetric sum's two terms are equal.
-        pv.addMirroredWallGradient(i, k, qi, sx, sy, sz);
-        const Real r = ratio ? 1 / ratio[phase[i]] : Real(1);
+        if (plain) {
+            pv.fluidGradientSum(
+                i, k, m,
+                [&](const NeighbourPair& ij, Real) { return ratio[phase[ij.j]] * (qi + q[ij.j]); },
+                sx, sy, sz);
+        } else {
+            pv.fluidGradientSum(
+                i, k, m, [&](const NeighbourPair& ij, Real) { return qi + q[ij.j]; }, sx, sy, sz);
+        }
+        // Mirrored: p_b = p_i and rho_b = rho_i, so the symmetric sum's two terms are equal
+        // (plain: the wall of phase i's rest density, psi_b ratio_i).
+        pv.addMirroredWallGradient(i, k, plain ? qi * ratio[phase[i]] : qi, sx, sy, sz);
+        const Real r = ratio && !plain ? 1 / ratio[phase[i]] : Real(1);
         AX[i] -= r * sx;
         AY[i] -= r * sy;
         AZ[i] -= r * sz;
@@ -523,15 +578,23 @@ void FluidSystem::predictDensities(const std::vector<Real>& rho,
             const PairView pv = pairs();
             const Real *VX = v.x(), *VY = v.y(), *VZ = v.z();
             const Real m = mass();
+            // Plain phases: each neighbour's mass, over phase i's ratio (as densities()).
+            const Real* ratio = plainPhases_ ? densityRatio_.data() : nullptr;
+            const Index* phase = ratio ? fluid_.label("phase").data() : nullptr;
             out.resize(fluid_.size());
             parallelFor(0, size(), [&](std::int64_t i) {
                 const Real ui = VX[i], vi = VY[i], wi = VZ[i];
                 Real fluidSum = 0;
                 pv.forFluidGradients(i, k, [&](const NeighbourPair& ij, Real g) {
                     const Index j = ij.j;
+                    const Real w = ratio ? ratio[phase[j]] : Real(1);
                     fluidSum +=
-                        g * ((ui - VX[j]) * ij.dx + (vi - VY[j]) * ij.dy + (wi - VZ[j]) * ij.dz);
+                        w * g *
+                        ((ui - VX[j]) * ij.dx + (vi - VY[j]) * ij.dy + (wi - VZ[j]) * ij.dz);
                 });
+                if (ratio) {
+                    fluidSum /= ratio[phase[i]];
+                }
                 Real wallSum = 0;
                 if (pv.coupled) {
                     pv.forWallGradients(i, k, [&](const NeighbourPair& ib, Real gradient) {

@@ -32,6 +32,20 @@ enum class BoundaryHandling {
     penalty,
 };
 
+/// How phases of different rest densities meet (`multiphase/formulation` in
+/// system/sphSchemes).
+enum class PhaseFormulation {
+    /// Solenthaler and Pajarola 2008, eq. (16): densities from the particle number density,
+    /// rho_i = m_i sum_j W_ij, so that a particle's density does not depend on its
+    /// neighbours' phases; pressure acceleration -(1/m_i) sum_j (p_i/d_i^2 + p_j/d_j^2)
+    /// grad W_ij with d = sum_j W_ij.
+    numberDensity,
+    /// The plain SPH sums with each particle's own mass, rho_i = sum_j m_j W_ij: at an
+    /// interface the light phase is over-dense and the heavy one under-dense, which opens a
+    /// gap and a spurious interface tension there; kept to compare against.
+    plain,
+};
+
 /// The physical and numerical constants of a FluidSystem.
 ///
 /// Usage (`system/sphSchemes`, next to `kernel` and `neighbourSearch`):
@@ -44,10 +58,12 @@ enum class BoundaryHandling {
 /// | boundary/D         | penalty: strength, m^2/s^2 (L: the fluid's height)    | 5 g L      |
 /// | boundary/p1, p2    | penalty: Lennard-Jones exponents                      | 12, 4      |
 /// | viscosity/type     | laplacian (eq. 8) or none                             | laplacian  |
+/// | multiphase/formulation | phases of different rho0: numberDensity or plain  | numberDensity |
 ///
 /// ```
-/// boundary  { type akinci2012; viscosity 0; }
-/// viscosity { type laplacian; }
+/// boundary   { type akinci2012; viscosity 0; }
+/// viscosity  { type laplacian; }
+/// multiphase { formulation numberDensity; }
 /// ```
 /// Further models (XSPH, ...) are lib/models' FluidModels, added with addModel().
 /// What the solver needs of a phase of constant/fluidProperties.
@@ -67,6 +83,7 @@ struct FluidSettings {
     /// fluid of restDensity and nu). restDensity and mass are then the reference the
     /// solvers' densities are measured in (FluidSystem: multiphase).
     std::vector<PhaseConstants> phases;
+    PhaseFormulation phaseFormulation = PhaseFormulation::numberDensity;
 
     BoundaryHandling boundary = BoundaryHandling::akinci2012;
     double boundaryNu = -1;        ///< wall friction nu (m^2/s); < 0: the fluid's nu
@@ -299,6 +316,7 @@ private:
     /// Multiphase only, by phase label: rho0_p / restDensity(); kViscosityFactor times the
     /// harmonic mean of mu_p and mu_q over rho0_p (np x np); the wall friction factor.
     std::vector<Real> densityRatio_;
+    bool plainPhases_ = false;  ///< PhaseFormulation::plain with several phases
     std::vector<Real> pairViscosity_;
     std::vector<Real> wallViscosity_;
     mutable std::vector<double> blockSums_;  ///< relativeError(): one sum per block

@@ -322,7 +322,10 @@ void Simulation::logSetup() {
         for (std::size_t p = 0; p < s.settings().phases.size(); ++p) {
             const Phase& phase = fluidProperties_.phase(static_cast<Index>(p));
             log_.info("Phase    : ", phase.name, " rho0 ", phase.rho0, " kg/m^3, nu ", phase.nu,
-                      " m^2/s (number-density formulation, masses rho0 V)");
+                      " m^2/s (",
+                      s.settings().phaseFormulation == PhaseFormulation::plain ? "plain"
+                                                                               : "number-density",
+                      " formulation, masses rho0 V)");
         }
     }
     log_.info("Walls    : ", s.boundary().size(), " particles in ", bodyNames_.size(),

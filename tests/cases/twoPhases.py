@@ -7,7 +7,9 @@ number-density formulation) through sphSample and sphSolve:
   settling, the fastest particle moves below 1% of sqrt(g H); the layers stay apart and the
   interface flat (the lowest light particle a spacing above the highest heavy one, no gap,
   the heavy top layer level); the particles at the interface have their own phase's
-  density (within 3%: no spurious jump, which the plain formulation would give there);
+  density (within 3%: no spurious jump); each phase keeps its volume;
+- the plain formulation (sphSchemes multiphase/formulation plain) opens a gap and is off
+  in density at the same interface at ratio 10;
 - a light sphere under a heavy fluid rises;
 - DFSPH refuses phases of different densities in one line naming fluidProperties' key;
 - with one density and two viscosities DFSPH runs, each phase damping a shear as its own nu.
@@ -44,9 +46,10 @@ TANK = "boundaries { tank { type box; min (0 0 0); max (0.3 0.3 0.1); inverted t
 
 
 def make_case(root, regions, phases, solver, end_time, write_interval, walls=TANK,
-              gravity="(0 -9.81 0)"):
+              gravity="(0 -9.81 0)", formulation=None):
     """A 0.3 x 0.3 x 0.1 m tank (or `walls`) holding `regions` (name: (shape, phase,
-    more region keys)), with `phases` (name: (rho0, nu)), `gravity` and `solver`."""
+    more region keys)), with `phases` (name: (rho0, nu)), `gravity`, `solver` and the
+    multiphase `formulation` (None: the default)."""
     write(root, "system/sampleDict", """particleSpacing %g;
 domain { min (-0.1 -0.1 -0.1); max (0.4 0.4 0.2); }
 fluid { %s }
@@ -65,6 +68,9 @@ timePrecision 6; runTimeModifiable false;
     # The tutorial's schemes (XSPH smoothing) and solution, with `solver`.
     tutorial = os.path.join(SOURCE, "tutorials", "damBreak", "system")
     shutil.copy(os.path.join(tutorial, "sphSchemes"), os.path.join(root, "system"))
+    if formulation:
+        with open(os.path.join(root, "system", "sphSchemes"), "a") as f:
+            f.write("multiphase { formulation %s; }\n" % formulation)
     text = open(os.path.join(tutorial, "sphSolution")).read()
     if solver != "SESPH":
         text = swap_block(text, "pressureSolver", "pressureSolver { type %s; }" % solver)
@@ -85,14 +91,27 @@ def state(root, time):
             field_values(os.path.join(d, "phase")), field_values(os.path.join(d, "rho")))
 
 
-def layers(work, ratio, solver):
+RUNS = {}
+
+
+def layers(work, ratio, solver, formulation=None):
+    """layers_run(), once per case."""
+    key = (ratio, solver, formulation)
+    if key not in RUNS:
+        RUNS[key] = layers_run(work, ratio, solver, formulation)
+    return RUNS[key]
+
+
+def layers_run(work, ratio, solver, formulation):
     """A light layer on a heavy one, settled for a second: (mean speed, per-column gaps and
-    interface heights in spacings, the largest |rho / rho0 - 1| at the interface), or None."""
-    root = os.path.join(work, "layers%g%s" % (ratio, solver))
+    interface heights in spacings, the largest |rho / rho0 - 1| at the interface, each
+    phase's volume sum_i m_i / rho_i over its volume at the start), or None."""
+    root = os.path.join(work, "layers%g%s%s" % (ratio, solver, formulation or ""))
     heavy = "type box; min (0 0 0); max (0.3 0.1 0.1);"
     light = "type box; min (0 0.1 0); max (0.3 0.2 0.1);"
     make_case(root, {"bottom": (heavy, "heavy"), "top": (light, "light")},
-              {"heavy": (1000, 1e-6), "light": (1000.0 / ratio, 1e-6)}, solver, 1.0, 0.5)
+              {"heavy": (1000, 1e-6), "light": (1000.0 / ratio, 1e-6)}, solver, 1.0, 0.5,
+              formulation=formulation)
     for app in ("sphSample", "sphSolve"):
         p = run(app, root)
         if not check(p.returncode == 0, "%s, ratio %g: %s runs" % (solver, ratio, app),
@@ -114,7 +133,18 @@ def layers(work, ratio, solver):
     rho0 = {0: 1000.0, 1: 1000.0 / ratio}
     worst = max(abs(r / rho0[k] - 1) for p, k, r in zip(x, phase, rho)
                 if abs(p[1] / SPACING - level) < 1)
-    return speed, gaps, heights, worst
+    # A phase's volume: its particles' masses over their densities, against its lattice
+    # cells at the start (one spacing^3 each). The heavy phase lies between walls and light
+    # fluid, so its sum is its volume. The light one has a free surface, whose particles lack
+    # neighbours (a density deficit that is the kernel's truncation, not volume: m / rho
+    # there doubles with half the neighbours), so its particles count at most their rest
+    # volume, as the solvers' density error counts compression only.
+    def volume(k, clamp):
+        return sum(rho0[k] / (max(r, rho0[k]) if clamp else r)
+                   for q, r in zip(phase, rho) if q == k)
+    cells = field_values(os.path.join(root, "0", "fluid", "phase"))
+    volumes = [volume(k, k == 1) / sum(1 for q in cells if q == k) for k in (0, 1)]
+    return speed, gaps, heights, worst, volumes
 
 
 def layered(work, solver):
@@ -125,10 +155,10 @@ def layered(work, solver):
         got = layers(work, ratio, solver)
         if not reference or not got:
             continue
-        speed, gaps, heights, worst = got
+        speed, gaps, heights, worst, volumes = got
         name = "%s, ratio %g" % (solver, ratio)
         scale = math.sqrt(9.81 * DEPTH)
-        # Measured 1.2-1.3% against one fluid's 1.4%: the phases may be at most 30% noisier
+        # Measured 1.3-1.4% against one fluid's 1.4%: the phases may be at most 30% noisier
         # than one fluid in the same tank (plus 0.1% of sqrt(g H) where that one is nearly
         # still), and never above 1.5% (the issue's 1% is below what one fluid reaches here).
         check(speed < 1.3 * reference[0] + 0.001 * scale and speed < 0.015 * scale,
@@ -148,6 +178,35 @@ def layered(work, solver):
         # by a large part of the ratio at the interface (half the density at ratio 2).
         check(worst < 0.03, "%s: each interface particle at its own phase's density (within "
               "%.2g%%; the plain formulation is off by the ratio there)" % (name, 100 * worst))
+        # Measured within 0.07% (both phases, both ratios): SESPH's density error here is
+        # 0.1-0.2%; half a percent still tells a phase that compressed or opened a gap.
+        check(all(abs(v - 1) < 0.005 for v in volumes),
+              "%s: each phase keeps its volume (heavy %.4f, light %.4f of the start)"
+              % ((name,) + tuple(volumes)))
+    plain_against_number_density(work, solver)
+
+
+def plain_against_number_density(work, solver):
+    """The plain formulation (rho_i = sum_j m_j W_ij), the keyword kept to compare against,
+    at ratio 10: its light particles at the interface count the heavy ones' masses and its
+    heavy ones the light ones', so the interface is off in density and a gap opens, which
+    the number-density formulation's run of the same case does not show."""
+    plain = layers(work, 10, solver, "plain")
+    ours = layers(work, 10, solver)
+    if not plain or not ours:
+        return
+    # Measured: plain 1.49-1.66 spacings in every column, 14.7% off, the heavy phase 1.2%
+    # larger; number density 0.80-1.27, 0.17%, 0.01%. Each bound lies between the two.
+    check(min(plain[1]) > 1.3 and max(ours[1]) < 1.3,
+          "%s, ratio 10: the plain formulation opens a gap at the interface (every column "
+          "%.2f-%.2f spacings, number density %.2f-%.2f)"
+          % (solver, min(plain[1]), max(plain[1]), min(ours[1]), max(ours[1])))
+    check(plain[3] > 0.05 and ours[3] < 0.03,
+          "%s, ratio 10: the plain formulation's interface particles are off their phase's "
+          "density by %.1f%% (number density: %.2f%%)" % (solver, 100 * plain[3], 100 * ours[3]))
+    check(plain[4][0] > 1.005,
+          "%s, ratio 10: the plain formulation expands the heavy phase by %.1f%%"
+          % (solver, 100 * (plain[4][0] - 1)))
 
 
 def rising_blob(work, solver):
