@@ -1,5 +1,6 @@
 #include "models/AkinciSurfaceTension.h"
 #include "models/FluidModel.h"
+#include "models/PairwiseSurfaceTension.h"
 #include "models/XsphFilter.h"
 
 #include <memory>
@@ -19,6 +20,8 @@ void registerFluidModels(FluidModelRegistry& r) {
     r.add("xsph", [](const Dictionary& d) { return std::make_unique<XsphFilter>(d); });
     r.add("akinci2013",
           [](const Dictionary& d) { return std::make_unique<AkinciSurfaceTension>(d); });
+    r.add("pairwise",
+          [](const Dictionary& d) { return std::make_unique<PairwiseSurfaceTension>(d); });
 }
 
 }  // namespace spindrift::models

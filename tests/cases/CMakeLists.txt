@@ -167,6 +167,10 @@ spindrift_script_test(surfaceTension 400 sphSample sphSolve sphSurface)
 # run. About 75 s.
 spindrift_script_test(twoPhases 400 sphSample sphSolve)
 
+# Laplace's pressure jump of resting drops of 6 and 10 spacings' radius under the pairwise
+# surface tension (issue 17). About 90 s.
+spindrift_script_test(laplacePressure 600 sphSample sphSolve)
+
 # Writers and readers of one case at once (issue 16), each on a 1000-particle dam break:
 # - concurrentWriters: sphSolve with purgeWrite 2 writing every step while sphSurface,
 #   sphFoam, sphRender and sphToVTK loop over the case (no reader fails, no folder without

@@ -1,0 +1,148 @@
+#!/usr/bin/env python3
+"""Laplace's pressure jump of resting drops under the pairwise surface tension model
+(issue 17) through sphSample and sphSolve: drops of water (sigma 0.0728 N/m) of 6 and 10
+spacings' radius, without gravity, settle; the pressure inside, less the pair forces' own
+cohesive pressure (their virial, which every pair-force model adds to the fluid's), is
+2 sigma / R.
+
+usage: laplacePressure.py <bin dir> <source dir>
+"""
+import math
+import os
+import re
+import shutil
+import subprocess
+import sys
+import tempfile
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from caseFiles import copy_tutorial, field_values, swap_block  # noqa: E402
+from checklist import Checklist  # noqa: E402
+
+BIN, SOURCE = os.path.abspath(sys.argv[1]), os.path.abspath(sys.argv[2])
+SPACING = 0.001
+SIGMA = 0.0728
+RHO0 = 1000.0
+H = 2 * SPACING  # the kernel's default support, the pair force's range
+END, WRITE, SETTLED = 0.4, 0.025, 0.15
+check = Checklist()
+
+
+def edit(path, pattern, replacement):
+    text = open(path).read()
+    text, count = re.subn(pattern, replacement, text, count=1, flags=re.M | re.S)
+    if count != 1:
+        sys.exit("%s: no match for %r" % (path, pattern))
+    open(path, "w").write(text)
+
+
+def make_case(root, radius):
+    """The damBreak tutorial's settings (viscosity, XSPH) with a drop of `radius` alone in
+    space and SESPH stiff enough (c = 10 m/s) that the cohesive pressure compresses it by
+    0.3% only."""
+    copy_tutorial(SOURCE, "damBreak", root)
+    sample = os.path.join(root, "system", "sampleDict")
+    edit(sample, r"^particleSpacing 0\.05;", "particleSpacing %g;" % SPACING)
+    edit(sample, r"^domain\s*\{.*?\}", "domain { min (-0.02 -0.02 -0.02); max (0.02 0.02 0.02); }")
+    edit(sample, r"type    box;\s*min\s+\([^)]*\);\s*max\s+\([^)]*\);",
+         "type sphere; centre (0 0 0); radius %g;" % radius)
+    edit(sample, r"^boundaries\s*\{.*?^\}", "")
+    edit(os.path.join(root, "constant", "g"), r"value\s+\([^)]*\);", "value (0 0 0);")
+    control = os.path.join(root, "system", "controlDict")
+    edit(control, r"^endTime .*?;", "endTime %g;" % END)
+    edit(control, r"^writeInterval .*?;", "writeInterval %g;" % WRITE)
+    edit(os.path.join(root, "system", "sphSchemes"), r"(epsilon\s+0\.05;[^}]*\})",
+         r"\1\n    tension { type pairwise; sigma %g; }" % SIGMA)
+    solution = os.path.join(root, "system", "sphSolution")
+    text = swap_block(open(solution).read(), "pressureSolver",
+                      "pressureSolver { type SESPH; equationOfState { type tait; soundSpeed 10; "
+                      "gamma 7; } }")
+    open(solution, "w").write(text)
+
+
+def strength():
+    """s (N) for SIGMA: the lattice sum of the model's documentation (PairwiseSurfaceTension),
+    sigma = -(s / 2 d^3) sum_{r_z > 0} u(|r|) r_z, u(r) = -(1 + sin(k r)) / k."""
+    k = 1.5 * math.pi / H
+    n = int(math.ceil(H / SPACING))
+    total = 0.0
+    for a in range(-n, n + 1):
+        for b in range(-n, n + 1):
+            for c in range(1, n + 1):
+                r = SPACING * math.sqrt(a * a + b * b + c * c)
+                if r < H:
+                    total += -(1 + math.sin(k * r)) / k * SPACING * c
+    return SIGMA / (-total / (2 * SPACING ** 3))
+
+
+def inner_pressures(root, time, radius, s):
+    """The mean solver pressure and the mean pair-force virial (1 / 6 V_i) sum_j s phi r_ij
+    of the particles within half the radius of the drop's centre."""
+    d = os.path.join(root, time, "fluid")
+    x = field_values(os.path.join(d, "positions"))
+    p = field_values(os.path.join(d, "p"))
+    rho = field_values(os.path.join(d, "rho"))
+    centre = [sum(v[i] for v in x) / len(x) for i in range(3)]
+    cells = {}
+    for j, v in enumerate(x):
+        cells.setdefault(tuple(int(math.floor(c / H)) for c in v), []).append(j)
+    k = 1.5 * math.pi / H
+    pressure, virial, count = 0.0, 0.0, 0
+    for i, v in enumerate(x):
+        if math.dist(v, centre) > 0.5 * radius:
+            continue
+        cell = tuple(int(math.floor(c / H)) for c in v)
+        w = 0.0
+        for dx in (-1, 0, 1):
+            for dy in (-1, 0, 1):
+                for dz in (-1, 0, 1):
+                    for j in cells.get((cell[0] + dx, cell[1] + dy, cell[2] + dz), ()):
+                        r = math.dist(v, x[j])
+                        if 0 < r < H:
+                            w += s * math.cos(k * r) * r
+        pressure += p[i]
+        virial += w * rho[i] / (6 * RHO0 * SPACING ** 3)
+        count += 1
+    return pressure / count, virial / count
+
+
+def main():
+    work = tempfile.mkdtemp(prefix="laplacePressure.")
+    s = strength()
+    try:
+        for spacings in (6, 10):
+            radius = spacings * SPACING
+            root = os.path.join(work, "drop%d" % spacings)
+            make_case(root, radius)
+            ok = True
+            for app in ("sphSample", "sphSolve"):
+                # One thread: ctest runs tests side by side (see surfaceTension.py).
+                p = subprocess.run([os.path.join(BIN, app), "-case", root, "-noBanner",
+                                    "-threads", "1"], capture_output=True, text=True,
+                                   timeout=900)
+                ok = ok and check(p.returncode == 0, "drop of %d spacings: %s runs"
+                                  % (spacings, app), p.stderr[-1500:])
+            if not ok:
+                continue
+            times = sorted((t for t in os.listdir(root) if re.match(r"^[0-9.]+$", t)
+                            and float(t) >= SETTLED - 1e-9), key=float)
+            samples = [inner_pressures(root, t, radius, s) for t in times]
+            solver = sum(a for a, _ in samples) / len(samples)
+            cohesive = sum(b for _, b in samples) / len(samples)
+            jump = solver + cohesive
+            laplace = 2 * SIGMA / radius
+            # Measured 3.5% above Laplace at 6 spacings, 1.6% below at 10, averaged over the
+            # settled 0.15-0.4 s. The cohesive pressure (~295 Pa, 12-20 times the jump)
+            # rings by about 1% of itself while the drop settles, +-3 Pa at the small drop
+            # (a tenth of its jump), so each drop must match to 15%.
+            check(abs(jump / laplace - 1) < 0.15,
+                  "drop of %d spacings: pressure jump %.1f Pa (solver %.1f, cohesive %.1f) "
+                  "against Laplace's 2 sigma / R = %.1f Pa"
+                  % (spacings, jump, solver, cohesive, laplace))
+    finally:
+        shutil.rmtree(work, ignore_errors=True)
+    return check.summary()
+
+
+if __name__ == "__main__":
+    sys.exit(main())
