@@ -6,6 +6,7 @@ import os
 import re
 import shutil
 import struct
+import sys
 
 
 def copy_tutorial(source, name, dest):
@@ -61,6 +62,16 @@ def field_values(path):
     if comp == 3:
         return [tuple(values[3 * i:3 * i + 3]) for i in range(len(values) // 3)]
     return values
+
+
+def edit_once(path, pattern, replacement):
+    """Replaces the one match of the regular expression `pattern` (multiline, dot matches
+    newlines) in the file `path`; exits naming the file when there is none."""
+    text = open(path).read()
+    text, count = re.subn(pattern, replacement, text, count=1, flags=re.M | re.S)
+    if count != 1:
+        sys.exit("%s: no match for %r" % (path, pattern))
+    open(path, "w").write(text)
 
 
 def swap_block(text, keyword, replacement):

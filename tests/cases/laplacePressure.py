@@ -16,7 +16,7 @@ import sys
 import tempfile
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from caseFiles import copy_tutorial, field_values, swap_block  # noqa: E402
+from caseFiles import copy_tutorial, edit_once, field_values, swap_block  # noqa: E402
 from checklist import Checklist  # noqa: E402
 
 BIN, SOURCE = os.path.abspath(sys.argv[1]), os.path.abspath(sys.argv[2])
@@ -28,31 +28,24 @@ END, WRITE, SETTLED = 0.4, 0.025, 0.15
 check = Checklist()
 
 
-def edit(path, pattern, replacement):
-    text = open(path).read()
-    text, count = re.subn(pattern, replacement, text, count=1, flags=re.M | re.S)
-    if count != 1:
-        sys.exit("%s: no match for %r" % (path, pattern))
-    open(path, "w").write(text)
-
-
 def make_case(root, radius):
     """The damBreak tutorial's settings (viscosity, XSPH) with a drop of `radius` alone in
     space and SESPH stiff enough (c = 10 m/s) that the cohesive pressure compresses it by
     0.3% only."""
     copy_tutorial(SOURCE, "damBreak", root)
     sample = os.path.join(root, "system", "sampleDict")
-    edit(sample, r"^particleSpacing 0\.05;", "particleSpacing %g;" % SPACING)
-    edit(sample, r"^domain\s*\{.*?\}", "domain { min (-0.02 -0.02 -0.02); max (0.02 0.02 0.02); }")
-    edit(sample, r"type    box;\s*min\s+\([^)]*\);\s*max\s+\([^)]*\);",
-         "type sphere; centre (0 0 0); radius %g;" % radius)
-    edit(sample, r"^boundaries\s*\{.*?^\}", "")
-    edit(os.path.join(root, "constant", "g"), r"value\s+\([^)]*\);", "value (0 0 0);")
+    edit_once(sample, r"^particleSpacing 0\.05;", "particleSpacing %g;" % SPACING)
+    edit_once(sample, r"^domain\s*\{.*?\}",
+              "domain { min (-0.02 -0.02 -0.02); max (0.02 0.02 0.02); }")
+    edit_once(sample, r"type    box;\s*min\s+\([^)]*\);\s*max\s+\([^)]*\);",
+              "type sphere; centre (0 0 0); radius %g;" % radius)
+    edit_once(sample, r"^boundaries\s*\{.*?^\}", "")
+    edit_once(os.path.join(root, "constant", "g"), r"value\s+\([^)]*\);", "value (0 0 0);")
     control = os.path.join(root, "system", "controlDict")
-    edit(control, r"^endTime .*?;", "endTime %g;" % END)
-    edit(control, r"^writeInterval .*?;", "writeInterval %g;" % WRITE)
-    edit(os.path.join(root, "system", "sphSchemes"), r"(epsilon\s+0\.05;[^}]*\})",
-         r"\1\n    tension { type pairwise; sigma %g; }" % SIGMA)
+    edit_once(control, r"^endTime .*?;", "endTime %g;" % END)
+    edit_once(control, r"^writeInterval .*?;", "writeInterval %g;" % WRITE)
+    edit_once(os.path.join(root, "system", "sphSchemes"), r"(epsilon\s+0\.05;[^}]*\})",
+              r"\1\n    tension { type pairwise; sigma %g; }" % SIGMA)
     solution = os.path.join(root, "system", "sphSolution")
     text = swap_block(open(solution).read(), "pressureSolver",
                       "pressureSolver { type SESPH; equationOfState { type tait; soundSpeed 10; "

@@ -21,7 +21,7 @@ import sys
 import tempfile
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from caseFiles import copy_tutorial, read_field, sphericity, swap_block  # noqa: E402
+from caseFiles import copy_tutorial, edit_once, read_field, sphericity, swap_block  # noqa: E402
 from checklist import Checklist  # noqa: E402
 
 BIN, SOURCE = os.path.abspath(sys.argv[1]), os.path.abspath(sys.argv[2])
@@ -30,32 +30,26 @@ SOLVERS = ["SESPH", "DFSPH", "IISPH", "PCISPH", "PBF", "ISPH"]
 check = Checklist()
 
 
-def edit(path, pattern, replacement):
-    text = open(path).read()
-    text, count = re.subn(pattern, replacement, text, count=1, flags=re.M | re.S)
-    if count != 1:
-        sys.exit("%s: no match for %r" % (path, pattern))
-    open(path, "w").write(text)
-
-
 def make_case(root, fluid, walls, gravity, tension, solver, end_time):
     """The damBreak tutorial with `fluid` (a shape) in an open domain, `walls` (a
     boundaries block or ""), `gravity`, the tension model (or None) and `solver`."""
     copy_tutorial(SOURCE, "damBreak", root)
     sample = os.path.join(root, "system", "sampleDict")
-    edit(sample, r"^particleSpacing 0\.05;", "particleSpacing %g;" % SPACING)
-    edit(sample, r"^domain\s*\{.*?\}", "domain { min (-0.2 -0.05 -0.2); max (0.2 0.3 0.2); }")
-    edit(sample, r"type    box;\s*min\s+\([^)]*\);\s*max\s+\([^)]*\);", fluid)
-    edit(sample, r"^boundaries\s*\{.*?^\}", walls)
-    edit(os.path.join(root, "constant", "g"), r"value\s+\([^)]*\);", "value %s;" % gravity)
+    edit_once(sample, r"^particleSpacing 0\.05;", "particleSpacing %g;" % SPACING)
+    edit_once(sample, r"^domain\s*\{.*?\}",
+              "domain { min (-0.2 -0.05 -0.2); max (0.2 0.3 0.2); }")
+    edit_once(sample, r"type    box;\s*min\s+\([^)]*\);\s*max\s+\([^)]*\);", fluid)
+    edit_once(sample, r"^boundaries\s*\{.*?^\}", walls)
+    edit_once(os.path.join(root, "constant", "g"), r"value\s+\([^)]*\);",
+              "value %s;" % gravity)
     control = os.path.join(root, "system", "controlDict")
-    edit(control, r"^endTime .*?;", "endTime %g;" % end_time)
-    edit(control, r"^writeInterval .*?;", "writeInterval %g;" % end_time)
-    edit(os.path.join(root, "system", "surfaceDict"), r"^particleRadius .*?;",
-         "particleRadius %g;" % (0.5 * SPACING))
+    edit_once(control, r"^endTime .*?;", "endTime %g;" % end_time)
+    edit_once(control, r"^writeInterval .*?;", "writeInterval %g;" % end_time)
+    edit_once(os.path.join(root, "system", "surfaceDict"), r"^particleRadius .*?;",
+              "particleRadius %g;" % (0.5 * SPACING))
     if tension:
-        edit(os.path.join(root, "system", "sphSchemes"), r"(epsilon\s+0\.05;[^}]*\})",
-             r"\1\n    tension { %s }" % tension)
+        edit_once(os.path.join(root, "system", "sphSchemes"), r"(epsilon\s+0\.05;[^}]*\})",
+                  r"\1\n    tension { %s }" % tension)
     solution = os.path.join(root, "system", "sphSolution")
     block = "pressureSolver { type %s; }" % solver
     if solver == "SESPH":
