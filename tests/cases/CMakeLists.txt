@@ -167,6 +167,11 @@ spindrift_script_test(surfaceTension 400 sphSample sphSolve sphSurface)
 # run. About 75 s.
 spindrift_script_test(twoPhases 400 sphSample sphSolve)
 
+# The twoFluids tutorial (issue 17) by its own Allrun in a temporary copy at 1.25 times its
+# spacing, to 1.6 s: frames and VTK for every time, the kick sloshes the layers, the oil
+# stays on top, each phase keeps its volume, the frames show both phases' colours.
+spindrift_script_test(twoFluids 300 sphSample sphSolve sphRender sphToVTK)
+
 # Laplace's pressure jump of resting drops of 6 and 10 spacings' radius under the pairwise
 # surface tension (issue 17). About 90 s.
 spindrift_script_test(laplacePressure 600 sphSample sphSolve)
