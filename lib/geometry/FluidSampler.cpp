@@ -4,6 +4,7 @@
 #include "geometry/PointGrid.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <sstream>
 
@@ -36,8 +37,21 @@ Vec3d jitterDirection(std::uint64_t seed, long i, long j, long k) {
     }
 }
 
+// Whether the region's fraction takes the point: a hash of its coordinates' bits, uniform
+// in [0, 1).
+bool picked(const FluidRegion& r, const Vec3d& p) {
+    if (r.fraction >= 1) {
+        return true;
+    }
+    std::uint64_t h = r.pickSeed;
+    for (int c = 0; c < 3; ++c) {
+        h = splitmix(h ^ std::bit_cast<std::uint64_t>(p[c]));
+    }
+    return static_cast<double>(h >> 11) * 0x1.0p-53 < r.fraction;
+}
+
 bool contains(const FluidRegion& r, const Vec3d& p) {
-    return r.shape->inside(p) && (!r.ocean || r.ocean->underwater(p));
+    return r.shape->inside(p) && (!r.ocean || r.ocean->underwater(p)) && picked(r, p);
 }
 
 std::string str(const Vec3d& p) {
@@ -100,7 +114,9 @@ std::vector<Vec3d> regionPoints(const std::vector<FluidRegion>& regions,
                     if (!contains(regions[q], p)) {
                         continue;
                     }
-                    if (regions[q].phase != region.phase &&
+                    // A region with a fraction shares its space: the points it picked are
+                    // its own, whatever the phase of the regions after it.
+                    if (regions[q].phase != region.phase && regions[q].fraction >= 1 &&
                         conflict[static_cast<std::size_t>(layer)].empty()) {
                         conflict[static_cast<std::size_t>(layer)] =
                             "overlaps " + regions[q].key + " (phase '" + regions[q].phaseName +

@@ -25,6 +25,11 @@ struct FluidRegion {
     Vec3d velocity = Vec3d::Zero();                    ///< uniform U, m/s
     std::function<Vec3d(const Vec3d&)> velocityField;  ///< added to U when set
     std::shared_ptr<const OceanWaves> ocean;  ///< fill only below its surface; adds orbital U
+    /// The share of the region's lattice points it takes, picked by a hash of the point and
+    /// `pickSeed` (so every thread count picks the same); the others are left to the regions
+    /// after it (bubbles scattered through water: the air region first, the water after).
+    double fraction = 1;
+    std::uint64_t pickSeed = 0;
 };
 
 /// Fluid particles in structure-of-arrays form, #particles each.

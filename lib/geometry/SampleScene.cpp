@@ -8,6 +8,7 @@
 #include "geometry/TransformedShape.h"
 
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <sstream>
 
@@ -247,6 +248,16 @@ SampleScene::SampleScene(const Dictionary& d,
         if (const Dictionary* v = r.findDict("velocityField")) {
             region.velocityField = readVelocityField(*v);
         }
+        region.fraction = r.getCheckOrDefault<double>(
+            "fraction", 1.0, [](double f) { return f > 0 && f <= 1; }, "a fraction in (0, 1]");
+        if (region.fraction < 1 && !sharedLattice_) {
+            // Regions that share their space must share their lattice points too.
+            throw Error::at(r.location("fraction"), r.scopedKey("fraction"),
+                            "a region that takes a fraction of its points shares them with the "
+                            "regions after it, which needs one lattice for all regions: give "
+                            "latticeOrigin (e.g. the tank's corner)");
+        }
+        region.pickSeed = seed_ ^ std::hash<std::string>{}(region.key);
         const Dictionary* ocean = r.findDict("ocean");
         region.shape = makeShape(r, fluidCtx, false);
         if (ocean) {

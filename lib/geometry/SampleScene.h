@@ -67,7 +67,7 @@ struct SampleResult {
 /// | meshVoxelSize     | voxel of mesh distance grids (m)                          | s / 2 |
 /// | distanceVoxelSize | voxel of the boundary distance grids (m; halved for a thinner body) | s |
 /// | domain            | { min (..); max (..); } : nothing is sampled outside      | required |
-/// | fluid             | { <region> { <shape>; phase; U; velocityField; ocean; } } | required |
+/// | fluid             | { <region> { <shape>; phase; U; velocityField; ocean; fraction; } } | required |
 /// | boundaries        | { <name> { <shape>; layers; motion { ... } } }            | none |
 ///
 /// Shapes are described in ShapeFactory.h; docs/sphSample.md has the whole reference.

@@ -8,8 +8,10 @@
 #include "sph/ParticleSet.h"
 #include "sph/VectorField.h"
 
+#include <cstddef>
 #include <span>
 #include <string>
+#include <vector>
 
 namespace spindrift::models {
 
@@ -20,9 +22,13 @@ struct FluidView {
     const sph::ParticleSet& boundary;    ///< walls: positions (m), volume (m^3), normals, U
     const sph::NeighbourSearch& search;  ///< lists of the current step
     const sph::Kernel& kernel;
-    Real mass;         ///< particle mass, kg
-    Real restDensity;  ///< rho0, kg/m^3
-    Real spacing;      ///< particle spacing, m
+    Real mass;                    ///< particle mass, kg
+    Real restDensity;             ///< rho0, kg/m^3
+    Real spacing;                 ///< particle spacing, m
+    Vec3 gravity = Vec3::Zero();  ///< m/s^2
+    /// Per phase (the `phase` label's values): 1 for a dispersed phase (bubbles); empty
+    /// when there is none.
+    std::span<const unsigned char> dispersed = {};
 };
 
 /// A model that acts on the fluid besides pressure, gravity and the viscosity of eq. (8),
@@ -64,6 +70,24 @@ public:
         (void)rho;
         (void)u;
     }
+
+    /// Marks the fluid particles that leave the fluid after a step (remove[i] = 1, one
+    /// entry per particle, all 0 on entry) and returns how many it marked.
+    virtual std::size_t markRemovals(const FluidView& view,
+                                     std::span<const Real> rho,
+                                     std::vector<unsigned char>& remove) const {
+        (void)view;
+        (void)rho;
+        (void)remove;
+        return 0;
+    }
+
+    /// The phase (by name) whose particles this model makes dispersed: they keep the
+    /// carrier's inertia in every sum and weigh their own rho0 (FluidSystem); "" for none.
+    virtual std::string dispersedPhase() const { return {}; }
+    /// The phases' names in `phase` field order, told once before the first step; an
+    /// Error for a model that names a phase the case does not have.
+    virtual void setPhases(const std::vector<std::string>& names) { (void)names; }
 
     /// One line for the log.
     virtual std::string describe() const { return type(); }

@@ -40,7 +40,7 @@ struct PairwiseShape {
 /// not pull (no adhesion: akinci2013 has it). The cohesive pressure also gives the particles
 /// a crystal's stiffness, some 20 times the Laplace pressure of a drop of 10 spacings'
 /// radius, so a drop's shape oscillations ring at the lattice's elastic frequency rather
-/// than Rayleigh's (docs/sphSolve.md, Surface tension). Keyword `pairwise`.
+/// than Rayleigh's (docs/sphSolve.md, system/sphSchemes). Keyword `pairwise`.
 ///
 /// | key   | meaning                    | required | default |
 /// |-------|----------------------------|----------|---------|

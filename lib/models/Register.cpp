@@ -1,4 +1,5 @@
 #include "models/AkinciSurfaceTension.h"
+#include "models/DispersedBubbles.h"
 #include "models/FluidModel.h"
 #include "models/PairwiseSurfaceTension.h"
 #include "models/XsphFilter.h"
@@ -20,6 +21,7 @@ void registerFluidModels(FluidModelRegistry& r) {
     r.add("xsph", [](const Dictionary& d) { return std::make_unique<XsphFilter>(d); });
     r.add("akinci2013",
           [](const Dictionary& d) { return std::make_unique<AkinciSurfaceTension>(d); });
+    r.add("bubbles", [](const Dictionary& d) { return std::make_unique<DispersedBubbles>(d); });
     r.add("pairwise",
           [](const Dictionary& d) { return std::make_unique<PairwiseSurfaceTension>(d); });
 }

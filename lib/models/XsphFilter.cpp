@@ -27,13 +27,21 @@ void XsphFilter::apply(const K& k,
     const std::int64_t* off = lists.offsets().data();
     const Index* idx = lists.indices().data();
     const Real scale = 2 * epsilon_ * view.mass;
+    // With a dispersed phase (bubbles), pairs across it are left to its drag.
+    const bool split = !view.dispersed.empty();
+    const Index* phase = split ? view.fluid.label("phase").data() : nullptr;
+    const unsigned char* dispersed = view.dispersed.data();
     parallelFor(0, n, [&](std::int64_t i) {
         const Real xi = X[i], yi = Y[i], zi = Z[i];
         const Real ui = UX[i], vi = UY[i], wi = UZ[i];
         const Real rhoi = rho[i];
+        const unsigned char own = split ? dispersed[phase[i]] : 0;
         Real sx = 0, sy = 0, sz = 0;
         for (std::int64_t s = off[i]; s < off[i + 1]; ++s) {
             const Index j = idx[s];
+            if (split && dispersed[phase[j]] != own) {
+                continue;
+            }
             const Real dx = xi - X[j], dy = yi - Y[j], dz = zi - Z[j];
             const Real w = k.W(std::sqrt(dx * dx + dy * dy + dz * dz)) / (rhoi + rho[j]);
             sx += w * (UX[j] - ui);

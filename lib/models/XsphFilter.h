@@ -10,7 +10,8 @@ namespace spindrift::models {
 ///
 /// nudges each particle towards the mean velocity of its neighbours, which damps particle
 /// noise and keeps the flow orderly at little cost. The pairwise weights are symmetric, so
-/// the total momentum is unchanged. Keyword `xsph`.
+/// the total momentum is unchanged. Pairs of a dispersed phase's particle (bubbles) and
+/// another are left out: their own drag couples them. Keyword `xsph`.
 ///
 /// | key     | meaning                     | required | default |
 /// |---------|-----------------------------|----------|---------|

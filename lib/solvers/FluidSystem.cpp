@@ -288,18 +288,31 @@ void FluidSystem::setUpPhases() {
     const Real on = settings_.viscosity ? kViscosityFactor : 0;
     plainPhases_ = settings_.phaseFormulation == PhaseFormulation::plain;
     densityRatio_.resize(np);
+    phaseWeight_.resize(np);
     pairViscosity_.resize(np * np);
     wallViscosity_.resize(np);
+    dispersedPhases_.clear();
     for (std::size_t a = 0; a < np; ++a) {
-        densityRatio_[a] = static_cast<Real>(phases[a].rho0 / settings_.restDensity);
+        // A dispersed phase moves with the carrier's inertia and weighs its own rho0.
+        const double ratio = phases[a].rho0 / settings_.restDensity;
+        const double inertia = phases[a].dispersed ? settings_.restDensity : phases[a].rho0;
+        densityRatio_[a] = static_cast<Real>(phases[a].dispersed ? 1.0 : ratio);
+        // A dispersed particle weighs its own rho0 (accelerations() adds its buoyancy).
+        phaseWeight_[a] = static_cast<Real>(phases[a].dispersed ? ratio : 1.0);
         for (std::size_t b = 0; b < np; ++b) {
             const double ma = phases[a].rho0 * phases[a].nu, mb = phases[b].rho0 * phases[b].nu;
             const double mu = ma + mb > 0 ? 2 * ma * mb / (ma + mb) : 0.0;
-            pairViscosity_[a * np + b] = on * static_cast<Real>(mu / phases[a].rho0);
+            pairViscosity_[a * np + b] = on * static_cast<Real>(mu / inertia);
         }
         // Wall friction: the phase's own nu unless sphSchemes gives the walls one.
         wallViscosity_[a] =
             on * static_cast<Real>(settings_.boundaryNuGiven ? settings_.boundaryNu : phases[a].nu);
+    }
+    for (std::size_t a = 0; a < np; ++a) {
+        if (phases[a].dispersed) {
+            dispersedPhases_.resize(np, 0);
+            dispersedPhases_[a] = 1;
+        }
     }
 }
 
@@ -356,6 +369,21 @@ void FluidSystem::accelerations(const K& k,
     parallelFor(0, n, [&](std::int64_t i) {
         const Real ui = pv.UX[i], vi = pv.UY[i], wi = pv.UZ[i];
         Real ax = g.x(), ay = g.y(), az = g.z();
+        if constexpr (Multiphase) {
+            const auto pi = static_cast<std::size_t>(phase[i]);
+            Real w = phaseWeight_[pi];
+            if (!dispersedPhases_.empty() && dispersedPhases_[pi]) {
+                // A dispersed particle takes no pressure from the fluid around it (so that
+                // it passes between the carrier's particles, which it still pushes aside: it
+                // counts in their densities), only the buoyancy that pressure gives at rest,
+                // the carrier's weight, as far as it is immersed (rho / rho0, at most 1): out
+                // of the water a bubble no longer rises.
+                w -= std::min(Real(1), rho[i] / restDensity());
+            }
+            ax *= w;
+            ay *= w;
+            az *= w;
+        }
         Real qi = 0;
         if constexpr (WithPressure) {
             qi = q[i];
@@ -370,6 +398,9 @@ void FluidSystem::accelerations(const K& k,
             const auto pi = static_cast<std::size_t>(phase[i]);
             pairScale = plain ? Real(1) : 1 / ratio[pi];
             wallScale = plain ? ratio[pi] : 1 / ratio[pi];
+            if (!dispersedPhases_.empty() && dispersedPhases_[pi]) {
+                pairScale = 0;  // buoyancy instead (phaseWeight_); the walls still hold it
+            }
             nuRow = pairViscosity_.data() + pi * np;
             nuWallI = wallViscosity_[pi];
         }
@@ -491,7 +522,36 @@ void FluidSystem::addModel(std::unique_ptr<models::FluidModel> model) {
 }
 
 models::FluidView FluidSystem::view() const {
-    return {fluid_, boundary_, search_, kernel_, mass(), restDensity(), spacing()};
+    return {fluid_,        boundary_, search_,   kernel_,         mass(),
+            restDensity(), spacing(), gravity(), dispersedPhases_};
+}
+
+std::size_t FluidSystem::removeLeavingParticles() {
+    if (models_.empty()) {
+        return 0;
+    }
+    std::vector<unsigned char> remove(fluid_.size(), 0);
+    std::size_t marked = 0;
+    {
+        const models::FluidView v = view();
+        const auto& rho = fluid_.scalar("rho");
+        for (const auto& m : models_) {
+            marked += m->markRemovals(v, rho, remove);
+        }
+    }
+    if (marked == 0) {
+        return 0;
+    }
+    std::vector<Index> kept;
+    kept.reserve(fluid_.size());
+    for (std::size_t i = 0; i < remove.size(); ++i) {
+        if (!remove[i]) {
+            kept.push_back(static_cast<Index>(i));
+        }
+    }
+    const std::size_t removed = fluid_.size() - kept.size();
+    fluid_.keep(kept);
+    return removed;
 }
 
 PairView FluidSystem::pairs() const {
@@ -544,7 +604,9 @@ void FluidSystem::pressure(const K& k,
     parallelFor(0, n, [&](std::int64_t i) {
         const Real qi = q[i];
         Real sx, sy, sz;
-        if (plain) {
+        if (!dispersedPhases_.empty() && dispersedPhases_[phase[i]]) {
+            sx = sy = sz = 0;  // a dispersed particle: the walls' pressure only
+        } else if (plain) {
             pv.fluidGradientSum(
                 i, k, m,
                 [&](const NeighbourPair& ij, Real) { return ratio[phase[ij.j]] * (qi + q[ij.j]); },

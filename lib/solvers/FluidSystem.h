@@ -70,6 +70,13 @@ enum class PhaseFormulation {
 struct PhaseConstants {
     double rho0 = 1000;  ///< kg/m^3
     double nu = 0;       ///< m^2/s
+    /// A dispersed phase (air bubbles, models::DispersedBubbles): its particles have the
+    /// reference mass and density in every sum, so they displace the carrier, but take no
+    /// pressure force from it (the walls' only): the buoyancy the pressure would give them
+    /// at rest, g (rho0 / restDensity - 1), instead, so that they pass between the
+    /// carrier's particles; the model couples them by drag. SESPH only (its pressure is
+    /// the system's; the other solvers refuse it).
+    bool dispersed = false;
 };
 
 struct FluidSettings {
@@ -204,6 +211,11 @@ public:
     /// (the default) lets the search count its own updates instead.
     void setStep(std::int64_t index) { step_ = index; }
 
+    /// Removes the fluid particles the models mark (FluidModel::markRemovals: bubbles
+    /// bursting at the surface) and returns how many left. The neighbour lists are stale
+    /// afterwards until the next step rebuilds them.
+    std::size_t removeLeavingParticles();
+
     /// Places the moving walls at their pose of time t (s): world positions, normals and
     /// the body velocity at each particle, then rebuilds the boundary grid. Does nothing
     /// when no wall moves.
@@ -317,6 +329,10 @@ private:
     /// harmonic mean of mu_p and mu_q over rho0_p (np x np); the wall friction factor.
     std::vector<Real> densityRatio_;
     bool plainPhases_ = false;  ///< PhaseFormulation::plain with several phases
+    std::vector<Real> phaseWeight_;
+    std::vector<unsigned char>
+        dispersedPhases_;  ///< per phase, 1: dispersed; empty: none  ///< gravity's share per
+                           ///< phase: rho0 / carrier's (dispersed)
     std::vector<Real> pairViscosity_;
     std::vector<Real> wallViscosity_;
     mutable std::vector<double> blockSums_;  ///< relativeError(): one sum per block

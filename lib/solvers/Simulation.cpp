@@ -231,11 +231,28 @@ void Simulation::readCase(const models::FluidModelRegistry* models) {
     if (!fluid.has("U")) {
         fluid.addVector("U");
     }
-    // Phases: the first one the particles carry is the reference density and mass; when
-    // the phases used differ in rho0 or nu, each particle's phase gives its own
-    // (FluidSystem::multiphase).
+    // Models first: one may make a phase dispersed (bubbles), which changes what the
+    // phases' densities mean to the system.
+    std::vector<std::unique_ptr<models::FluidModel>> fluidModels = createModels(schemes, models);
+    std::vector<bool> dispersed(fluidProperties_.phases().size(), false);
+    for (const auto& m : fluidModels) {
+        const std::string name = m->dispersedPhase();
+        for (std::size_t p = 0; p < dispersed.size() && !name.empty(); ++p) {
+            dispersed[p] = dispersed[p] || fluidProperties_.phases()[p].name == name;
+        }
+    }
+    // Phases: the first carrier (not dispersed) the particles carry is the reference
+    // density and mass; when the phases used differ in rho0 or nu, each particle's phase
+    // gives its own (FluidSystem::multiphase).
     const std::vector<Index> used = phasesUsed(fluid);
-    const Phase& first = fluidProperties_.phase(used.empty() ? 0 : used.front());
+    Index reference = used.empty() ? 0 : used.front();
+    for (const Index p : used) {
+        if (!dispersed[static_cast<std::size_t>(p)]) {
+            reference = p;
+            break;
+        }
+    }
+    const Phase& first = fluidProperties_.phase(reference);
     const Phase* otherDensity = nullptr;
     bool differ = false;
     for (const Index p : used) {
@@ -249,8 +266,9 @@ void Simulation::readCase(const models::FluidModelRegistry* models) {
     fs.mass = first.rho0 * volume;
     fs.nu = first.nu;
     if (differ) {
-        for (const Phase& phase : fluidProperties_.phases()) {
-            fs.phases.push_back({phase.rho0, phase.nu});
+        for (std::size_t p = 0; p < dispersed.size(); ++p) {
+            const Phase& phase = fluidProperties_.phases()[p];
+            fs.phases.push_back({phase.rho0, phase.nu, dispersed[p]});
         }
     }
     sph::Kernel kernel = sph::makeKernel(schemes, Real(spacing));
@@ -259,7 +277,9 @@ void Simulation::readCase(const models::FluidModelRegistry* models) {
     system_ = std::make_unique<FluidSystem>(std::move(fluid), std::move(walls.particles),
                                             std::move(kernel), searchSettings, fs,
                                             std::move(walls.motions));
-    addModels(schemes, models);
+    for (auto& m : fluidModels) {
+        system_->addModel(std::move(m));
+    }
     solver_ = pressureSolvers().create(solution.subDict("pressureSolver"), *system_);
     if (otherDensity && !solver_->carriesDensityRatios()) {
         throw Error::at(otherDensity->rho0At, otherDensity->name + "/rho0",
@@ -296,10 +316,16 @@ void Simulation::readCase(const models::FluidModelRegistry* models) {
     system_->placeBoundaries(control_.value());
 }
 
-void Simulation::addModels(const Dictionary& schemes, const models::FluidModelRegistry* models) {
+std::vector<std::unique_ptr<models::FluidModel>> Simulation::createModels(
+    const Dictionary& schemes, const models::FluidModelRegistry* models) const {
+    std::vector<std::unique_ptr<models::FluidModel>> created;
     const Dictionary* list = schemes.findDict("models");
     if (!list) {
-        return;
+        return created;
+    }
+    std::vector<std::string> phaseNames;
+    for (const Phase& p : fluidProperties_.phases()) {
+        phaseNames.push_back(p.name);
     }
     for (const std::string& name : list->keys()) {
         const Dictionary& md = list->subDict(name);
@@ -307,8 +333,10 @@ void Simulation::addModels(const Dictionary& schemes, const models::FluidModelRe
             throw Error::at(md.location(), md.scope(),
                             "this program has no fluid models (lib/models); use sphSolve");
         }
-        system_->addModel(models->create(md));
+        created.push_back(models->create(md));
+        created.back()->setPhases(phaseNames);
     }
+    return created;
 }
 
 void Simulation::logSetup() {
@@ -321,6 +349,11 @@ void Simulation::logSetup() {
     if (s.multiphase()) {
         for (std::size_t p = 0; p < s.settings().phases.size(); ++p) {
             const Phase& phase = fluidProperties_.phase(static_cast<Index>(p));
+            if (s.settings().phases[p].dispersed) {
+                log_.info("Phase    : ", phase.name, " rho0 ", phase.rho0, " kg/m^3, nu ", phase.nu,
+                          " m^2/s (dispersed: the carrier's inertia, its own weight)");
+                continue;
+            }
             log_.info("Phase    : ", phase.name, " rho0 ", phase.rho0, " kg/m^3, nu ", phase.nu,
                       " m^2/s (",
                       s.settings().phaseFormulation == PhaseFormulation::plain ? "plain"
@@ -481,6 +514,13 @@ int Simulation::run() {
                         "boundaryLayers in sampleDict, or a smaller time step). Nothing was "
                         "written for this step; the last written time is intact.");
         }
+        // Particles that leave (bubbles bursting at the surface), after the checks that
+        // use this step's neighbour lists; the count written is what remains.
+        if (const std::size_t left = s.removeLeavingParticles(); left > 0) {
+            log_.info(left, " particles left the fluid at t = ", control_.timeName(), " (",
+                      s.size(), " remain)");
+        }
+        st.particles = s.size();
         checkTimer.stop();
         st.maxSpeed = maxSpeed;
         st.wallTime = secondsSince(stepStart);

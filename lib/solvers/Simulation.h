@@ -81,8 +81,10 @@ public:
 
 private:
     void readCase(const models::FluidModelRegistry* models);
-    // The fluid models listed in sphSchemes' `models`, added to the system.
-    void addModels(const Dictionary& schemes, const models::FluidModelRegistry* models);
+    // The fluid models listed in sphSchemes' `models`, created (and told the phases)
+    // before the system, whose phases they may make dispersed.
+    std::vector<std::unique_ptr<models::FluidModel>> createModels(
+        const Dictionary& schemes, const models::FluidModelRegistry* models) const;
     void logSetup();
     double chooseDeltaT();
 

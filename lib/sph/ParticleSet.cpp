@@ -292,6 +292,40 @@ void ParticleSet::reorder(const std::vector<Index>& permutation) {
     }
 }
 
+void ParticleSet::keep(const std::vector<Index>& indices) {
+    const std::size_t n = size();
+    for (std::size_t k = 0; k < indices.size(); ++k) {
+        const Index p = indices[k];
+        if (p < 0 || static_cast<std::size_t>(p) >= n || (k > 0 && p <= indices[k - 1])) {
+            throw Error("particle set '" + name_ + "': keep: entry " + std::to_string(k) +
+                        ": expected increasing indices below " + std::to_string(n) + ", found " +
+                        std::to_string(p));
+        }
+    }
+    // In place: indices[k] >= k, so each value moves down onto one already read.
+    const auto compact = [&](auto& values) {
+        for (std::size_t k = 0; k < indices.size(); ++k) {
+            values[k] = values[static_cast<std::size_t>(indices[k])];
+        }
+        values.resize(indices.size());
+    };
+    for (auto& a : attributes_) {
+        switch (a->kind) {
+            case AttributeKind::scalar:
+                compact(std::get<std::vector<Real>>(a->data));
+                break;
+            case AttributeKind::vector:
+                for (int d = 0; d < 3; ++d) {
+                    compact(std::get<VectorField>(a->data).component(d));
+                }
+                break;
+            case AttributeKind::label:
+                compact(std::get<std::vector<Index>>(a->data));
+                break;
+        }
+    }
+}
+
 void ParticleSet::append(const ParticleSet& other) {
     if (other.attributes_.size() != attributes_.size()) {
         throw Error("particle set '" + name_ + "': append '" + other.name_ +

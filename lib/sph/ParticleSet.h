@@ -86,6 +86,10 @@ public:
     /// sort, which keeps neighbours close in memory.
     void reorder(const std::vector<Index>& permutation);
 
+    /// Keeps only the particles `indices` (strictly increasing, each below size(); an Error
+    /// otherwise), in that order, in every attribute: particles that leave the set.
+    void keep(const std::vector<Index>& indices);
+
     /// Appends all particles of `other`, which must have the same attributes (names and kinds).
     void append(const ParticleSet& other);
 

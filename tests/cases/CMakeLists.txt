@@ -172,6 +172,11 @@ spindrift_script_test(twoPhases 400 sphSample sphSolve)
 # stays on top, each phase keeps its volume, the frames show both phases' colours.
 spindrift_script_test(twoFluids 300 sphSample sphSolve sphRender sphToVTK)
 
+# Two-way air bubbles (issue 17): a column of bubbles scattered through water by sphSample's
+# `fraction` rises at the model's riseSpeed through the water, lifts the surface above it,
+# bursts, and the level falls back by the bubbles' volume; DFSPH refuses. About 65 s.
+spindrift_script_test(bubbles 400 sphSample sphSolve)
+
 # Laplace's pressure jump of resting drops of 6 and 10 spacings' radius under the pairwise
 # surface tension (issue 17). About 90 s.
 spindrift_script_test(laplacePressure 600 sphSample sphSolve)

@@ -10,6 +10,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -137,6 +138,28 @@ TEST(FluidSampler, SamePhaseOverlapHasNoDuplicates) {
                      region("fluid/b", std::make_shared<Box>(Vec3d(0.5, 0, 0), Vec3d(1.5, 1, 1)))},
                     options(Lattice::Type::cubic, s, Vec3d::Constant(0.025)));
     EXPECT_EQ(fluid.size(), 30u * 20u * 20u);  // the union [0, 1.5] x [0, 1]^2
+}
+
+TEST(FluidSampler, AFractionTakesItsShareAndLeavesTheRestToTheRegionsAfterIt) {
+    // Air scattered through water: 15% of a box's 8000 lattice points are air, picked by a
+    // hash of each point, the rest water; together they fill the box once.
+    const double s = 0.05;
+    const auto box = std::make_shared<Box>(Vec3d(0, 0, 0), Vec3d(1, 1, 1));
+    FluidRegion air = region("fluid/bubbles", box, 1, "air");
+    air.fraction = 0.15;
+    air.pickSeed = 7;
+    const auto sample = [&](int threads) {
+        spindrift::setThreadCount(threads);
+        return sampleFluid({air, region("fluid/water", box)},
+                           options(Lattice::Type::cubic, s, Vec3d::Constant(0.025)));
+    };
+    const FluidParticles one = sample(1), two = sample(2);
+    EXPECT_EQ(one.size(), 8000u);
+    const auto bubbles = std::count(one.phase.begin(), one.phase.end(), 1);
+    // Binomial: 1200 +- 32 (one standard deviation); four deviations either side.
+    EXPECT_NEAR(double(bubbles), 1200.0, 130.0);
+    EXPECT_EQ(one.positions, two.positions);
+    EXPECT_EQ(one.phase, two.phase);
 }
 
 TEST(FluidSampler, ErrorsNameTheRegion) {

@@ -101,6 +101,33 @@ TEST(ParticleSet, ReorderKeepsAttributesPaired) {
     EXPECT_THROW(s.reorder(bad), Error);
 }
 
+TEST(ParticleSet, KeepLeavesTheOthersOutAndTheAttributesPaired) {
+    ParticleSet s;
+    s.resize(10);
+    auto& id = s.addLabel("id");
+    auto& m = s.addScalar("m");
+    auto& U = s.addVector("U");
+    for (int i = 0; i < 10; ++i) {
+        s.positions().set(i, Vec3(Real(i), 0, 0));
+        id[i] = 100 + i;
+        m[i] = Real(i);
+        U.set(i, Vec3(0, Real(i), 0));
+    }
+    s.keep({0, 3, 4, 9});
+    ASSERT_EQ(s.size(), 4u);
+    const Index kept[] = {0, 3, 4, 9};
+    for (std::size_t k = 0; k < 4; ++k) {
+        EXPECT_EQ(s.label("id")[k], 100 + kept[k]);
+        EXPECT_EQ(s.scalar("m")[k], Real(kept[k]));
+        EXPECT_EQ(s.vector("U")[k], Vec3(0, Real(kept[k]), 0));
+        EXPECT_EQ(s.positions()[k], Vec3(Real(kept[k]), 0, 0));
+    }
+    EXPECT_THROW(s.keep({1, 1}), Error);  // not increasing
+    EXPECT_THROW(s.keep({2, 7}), Error);  // past the end
+    s.keep({});
+    EXPECT_EQ(s.size(), 0u);
+}
+
 TEST(ParticleSet, AppendNeedsTheSameAttributes) {
     ParticleSet a("walls", ParticleSet::Kind::boundary), b("lid", ParticleSet::Kind::boundary);
     a.resize(3);
