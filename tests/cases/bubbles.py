@@ -10,12 +10,15 @@ of a box at the bottom of a water tank, sampled with `fraction`) released at dep
   falls to half the rest density, over the tank's columns) falls back by the bubbles'
   volume, N d^3 over the tank's area.
 
-DFSPH refuses the case in one line naming fluidProperties' key.
+A restart across the bursts writes the same bytes. DFSPH refuses the case in one line
+naming fluidProperties' key.
 
 usage: bubbles.py <bin dir> <source dir>
 """
+import filecmp
 import math
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -191,6 +194,22 @@ def main():
             check(abs(fall / expected - 1) < 0.4,
                   "the level falls back by the bubbles' volume: %.2f mm (%d bubbles over the "
                   "tank: %.2f mm)" % (1000 * fall, bubbles, 1000 * expected))
+
+            # A restart across bursts: from 0.3 s (before the first) to 0.6 s (after most)
+            # writes the bytes the run that went on wrote; the leaving particles are gone
+            # from the written times, which are all a restart reads.
+            again = os.path.join(work, "restart")
+            shutil.copytree(root, again, ignore=lambda d, names: [
+                n for n in names if d == root and re.match(r"^[0-9.]+$", n) and float(n) > 0.3])
+            edit_once(os.path.join(again, "system", "controlDict"), r"^endTime .*?;",
+                      "endTime 0.6;")
+            p = run("sphSolve", again)
+            fluid = os.path.join(root, "0.6", "fluid")
+            same = p.returncode == 0 and all(
+                filecmp.cmp(os.path.join(fluid, f), os.path.join(again, "0.6", "fluid", f),
+                            shallow=False) for f in os.listdir(fluid))
+            check(same, "a restart from 0.3 s across the bursts writes 0.6 s bit for bit",
+                  p.stderr[-1500:])
 
         root = os.path.join(work, "dfsph")
         make_case(root, "DFSPH")
