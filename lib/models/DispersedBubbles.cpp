@@ -3,6 +3,7 @@
 #include "core/Error.h"
 #include "core/Parallel.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -60,7 +61,11 @@ void DispersedBubbles::drag(const K& k, const FluidView& view, sph::VectorField&
         return k.W(std::sqrt(dx * dx + dy * dy + dz * dz));
     };
 
-    // Each bubble's water neighbours' total weight, so that w_ij averages their velocity.
+    // Each bubble's water neighbours' total weight, so that w_ij averages their velocity,
+    // but never less than a full neighbourhood's: a bubble with little water around it (at
+    // the surface, or among other bubbles) is dragged in proportion to the water there,
+    // instead of handing its whole buoyancy to the few water particles beside it.
+    const Real interior = view.restDensity / view.mass - k.W0();
     inverseWaterWeight_.resize(view.fluid.size());
     Real* inverse = inverseWaterWeight_.data();
     parallelFor(0, n, [&](std::int64_t i) {
@@ -74,7 +79,7 @@ void DispersedBubbles::drag(const K& k, const FluidView& view, sph::VectorField&
                 sum += weight(i, idx[t]);
             }
         }
-        inverse[i] = sum > 0 ? 1 / sum : 0;
+        inverse[i] = 1 / std::max(sum, interior);
     });
     // A bubble is pulled towards its water's velocity; each water particle receives the
     // opposite of every pull it takes part in (w_ij of the bubble's sum), which keeps the

@@ -14,9 +14,11 @@ namespace spindrift::models {
 /// - Drag couples each bubble to the water around it, pulling its velocity towards theirs
 ///   at the rate |g| / riseSpeed, so that buoyancy and drag balance when it rises
 ///   riseSpeed faster than the water (the terminal speed of a bubble of its size): a_i +=
-///   -|g| / u_t sum_j w_ij (u_i - u_j) over its water neighbours j, w_ij = W_ij / sum_k
-///   W_ik, and the water particle j receives the opposite, so momentum is kept and the
-///   rising bubbles drag the water up with them.
+///   -|g| / u_t sum_j w_ij (u_i - u_j) over its water neighbours j, w_ij = W_ij / max(sum_k
+///   W_ik, sum of a full neighbourhood), and the water particle j receives the opposite, so
+///   momentum is kept and the rising bubbles drag the water up with them. A bubble with
+///   little water around it (at the surface, among other bubbles) is dragged in proportion
+///   to the water there rather than handing its buoyancy to the few particles beside it.
 /// - A bubble with little fluid above it has reached the free surface: when the
 ///   neighbours in its upper half (against gravity; all of them without gravity), air and
 ///   water alike, weigh less than burstCover of what that half holds inside the fluid

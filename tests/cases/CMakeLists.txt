@@ -177,6 +177,11 @@ spindrift_script_test(twoFluids 300 sphSample sphSolve sphRender sphToVTK)
 # bursts, and the level falls back by the bubbles' volume; DFSPH refuses. About 65 s.
 spindrift_script_test(bubbles 400 sphSample sphSolve)
 
+# The bubbleColumn tutorial (issue 17) by its own Allrun in a temporary copy, to 1 s:
+# frames and VTK for every time, the plume lifts the surface, every bubble bursts (the
+# particle count falls by their number), the frames show them rising and then none.
+spindrift_script_test(bubbleColumn 300 sphSample sphSolve sphRender sphToVTK)
+
 # Laplace's pressure jump of resting drops of 6 and 10 spacings' radius under the pairwise
 # surface tension (issue 17). About 90 s.
 spindrift_script_test(laplacePressure 600 sphSample sphSolve)

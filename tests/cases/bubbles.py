@@ -3,8 +3,8 @@
 tutorial's settings at 1 cm spacing: a column of bubbles (a seeded 15% of the lattice points
 of a box at the bottom of a water tank, sampled with `fraction`) released at depth
 
-- rises at the model's riseSpeed through the water around it (each bubble's velocity less
-  its water neighbours' mean, within 20% of 0.25 m/s);
+- rises at the model's riseSpeed through the water around it (the velocity of each bubble
+  with water all around it less its water neighbours' mean, within 20% of 0.25 m/s);
 - drags the water up with it and lifts the surface above it above the rest of the tank;
 - bursts at the surface: no bubble is left, and the water level (where the SPH density
   falls to half the rest density, over the tank's columns) falls back by the bubbles'
@@ -126,7 +126,10 @@ def level(root, time):
 
 
 def relative_rise(root, time):
-    """The bubbles' mean vertical velocity less their water neighbours' (W-weighted)."""
+    """The mean vertical velocity, less their water neighbours' (W-weighted), of the bubbles
+    with water all around them (their water neighbours weigh at least 90% of a full
+    neighbourhood, sum_j W_ij = 1 / d^3 - W(0)): those the drag holds at riseSpeed; one with
+    less water is dragged less and rises faster (DispersedBubbles)."""
     d = os.path.join(root, time, "fluid")
     x, u = field_values(os.path.join(d, "positions")), field_values(os.path.join(d, "U"))
     phase = field_values(os.path.join(d, "phase"))
@@ -137,9 +140,9 @@ def relative_rise(root, time):
             continue
         w = [(kernel(r), u[j][1]) for j, r in cells.near(p) if phase[j] == 0]
         total = sum(k for k, _ in w)
-        if total > 0:
+        if total >= 0.9 * (SPACING ** -3 - kernel(0)):
             rises.append(u[i][1] - sum(k * v for k, v in w) / total)
-    return sum(rises) / len(rises), len(rises)
+    return (sum(rises) / len(rises) if rises else 0.0), len(rises)
 
 
 def main():
@@ -157,10 +160,11 @@ def main():
             # 15% of the box's 6 x 7 x 5 points, binomial: 32 +- 5.
             check(15 < bubbles < 50, "sphSample scatters %d bubbles through the water" % bubbles)
             # While they rise (0.1-0.3 s, before the first reach the surface).
-            rise = [relative_rise(root, t)[0] for t in ("0.1", "0.2", "0.3")]
-            mean = sum(rise) / len(rise)
-            # The drag balances buoyancy at riseSpeed (a bubble fully immersed); the 20%
-            # allow for bubbles at the edge of the column, with fewer water neighbours.
+            rise = [relative_rise(root, t) for t in ("0.1", "0.2", "0.3")]
+            mean = sum(r * n for r, n in rise) / max(1, sum(n for _, n in rise))
+            # The drag balances buoyancy at riseSpeed for a bubble with water all around it
+            # (measured 0.242-0.279 m/s over the three times, 0.265 in all); 20% allows for
+            # the bubbles counted that have a tenth of their neighbours' weight in air.
             check(abs(mean / RISE - 1) < 0.2,
                   "the bubbles rise %.3f m/s faster than the water around them (riseSpeed %g)"
                   % (mean, RISE))
@@ -174,7 +178,7 @@ def main():
                     top[c] = max(top.get(c, 0.0), p[1])
             over = max(top[c] for c in top if 7 <= c <= 12)
             ends = max(max(top[c] for c in top if c <= 2), max(top[c] for c in top if c >= 17))
-            # Measured 3.6 cm over the column against the ends (0.220 and 0.184 m).
+            # Measured 4.5 cm over the column against the ends (0.229 and 0.184 m).
             check(over > ends + 2 * SPACING,
                   "the column lifts the surface above it: %.3f m against %.3f m at the ends"
                   % (over, ends))
@@ -182,7 +186,7 @@ def main():
                     if q == 1]
             check(not left, "every bubble burst at the surface (%d left)" % len(left))
             # The level at 0.05 s (the bubbles still deep) and over the last 0.5 s: the water
-            # falls back by the bubbles' volume. Measured 32% short of it here, 6% over on a
+            # falls back by the bubbles' volume. Measured 22% short of it here, 6% over on a
             # tank of 0.3 x 0.1 m: the plume leaves a circulation that holds the middle of
             # the surface 3-4 mm above the ends at the end, and the inner columns, which the
             # measure takes (the kernel reaches behind the walls at the others), see more of

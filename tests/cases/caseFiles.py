@@ -75,6 +75,19 @@ def edit_once(path, pattern, replacement):
     open(path, "w").write(text)
 
 
+def set_entry(path, key, value):
+    """Sets the first entry `key` of the dictionary file `path` to `value`; exits naming
+    the file when it has none."""
+    with open(path) as f:
+        text = f.read()
+    text, count = re.subn(r"^(\s*%s\s+)[^;]+;" % re.escape(key), r"\g<1>%s;" % value, text,
+                          count=1, flags=re.M)
+    if count != 1:
+        sys.exit("%s: no entry %s" % (path, key))
+    with open(path, "w") as f:
+        f.write(text)
+
+
 def swap_block(text, keyword, replacement):
     """`text` (a dictionary) with the entry `keyword { ... }` replaced by `replacement`."""
     start = text.index(keyword)

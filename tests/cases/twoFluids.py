@@ -17,7 +17,7 @@ import sys
 import tempfile
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from caseFiles import copy_tutorial, field_values, read_png  # noqa: E402
+from caseFiles import copy_tutorial, set_entry, field_values, read_png  # noqa: E402
 from checklist import Checklist  # noqa: E402
 
 BIN, SOURCE = os.path.abspath(sys.argv[1]), os.path.abspath(sys.argv[2])
@@ -28,17 +28,6 @@ END_TIME = 1.6
 RHO0 = {0: 1000.0, 1: 850.0}
 STILL = {0: 0.1, 1: 0.165}  # the still tops of the water and of the oil, m
 check = Checklist()
-
-
-def set_entry(path, key, value):
-    with open(path) as f:
-        text = f.read()
-    text, count = re.subn(r"^(\s*%s\s+)[^;]+;" % re.escape(key), r"\g<1>%s;" % value, text,
-                          count=1, flags=re.M)
-    if count != 1:
-        sys.exit("%s: no entry %s" % (path, key))
-    with open(path, "w") as f:
-        f.write(text)
 
 
 def run_allrun(case):

@@ -18,7 +18,7 @@ import sys
 import tempfile
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from caseFiles import copy_tutorial, field_values  # noqa: E402
+from caseFiles import copy_tutorial, set_entry, field_values  # noqa: E402
 
 BIN, SOURCE = os.path.abspath(sys.argv[1]), os.path.abspath(sys.argv[2])
 failures = []
@@ -51,17 +51,6 @@ def run_allrun(case):
             with open(os.path.join(case, log)) as f:
                 print("==", log, "==\n", f.read()[-2000:])
         sys.exit("Allrun failed with status %d" % p.returncode)
-
-
-def set_entry(path, key, value):
-    with open(path) as f:
-        text = f.read()
-    text, count = re.subn(r"^(\s*%s\s+)[^;]+;" % re.escape(key), r"\g<1>%s;" % value, text,
-                          count=1, flags=re.M)
-    if count != 1:
-        sys.exit("%s: no entry '%s' to set" % (path, key))
-    with open(path, "w") as f:
-        f.write(text)
 
 
 def make_case(case):
