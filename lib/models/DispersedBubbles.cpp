@@ -31,6 +31,13 @@ DispersedBubbles::DispersedBubbles(const Dictionary& dict)
 void DispersedBubbles::setPhases(const std::vector<std::string>& names) {
     std::string known;
     for (std::size_t p = 0; p < names.size(); ++p) {
+        if (names[p] == phaseName_ && p == 0) {
+            // The first phase is the carrier the others are measured against.
+            throw Error::at(phaseAt_, "phase",
+                            "expected the air's phase, found '" + phaseName_ +
+                                "', the first of constant/fluidProperties' phases, which is "
+                                "the water the bubbles rise through: list the air after it");
+        }
         if (names[p] == phaseName_) {
             phase_ = static_cast<Index>(p);
             return;
@@ -141,7 +148,7 @@ std::size_t DispersedBubbles::markSurfaced(const K& k,
         for (std::int64_t t = off[i]; t < off[i + 1]; ++t) {
             const Index j = idx[t];
             const Real dx = X[j] - X[i], dy = Y[j] - Y[i], dz = Z[j] - Z[i];
-            if (dx * up.x() + dy * up.y() + dz * up.z() >= 0 && j != i) {
+            if (g > 0 ? dx * up.x() + dy * up.y() + dz * up.z() > 0 : j != i) {
                 above += k.W(std::sqrt(dx * dx + dy * dy + dz * dz));
             }
         }

@@ -20,7 +20,7 @@ namespace spindrift::models {
 ///   little water around it (at the surface, among other bubbles) is dragged in proportion
 ///   to the water there rather than handing its buoyancy to the few particles beside it.
 /// - A bubble with little fluid above it has reached the free surface: when the
-///   neighbours in its upper half (against gravity; all of them without gravity), air and
+///   neighbours strictly above it (against gravity; all of them without gravity), air and
 ///   water alike, weigh less than burstCover of what that half holds inside the fluid
 ///   (sum_j W_ij over it below burstCover (rho0 / m - W0) / 2), it bursts and leaves the
 ///   fluid, and the surface falls back by its volume. Bubbles deep in a cluster, or beside a
@@ -33,7 +33,7 @@ namespace spindrift::models {
 ///
 /// | key          | meaning                                                    | required | default |
 /// |--------------|------------------------------------------------------------|----------|---------|
-/// | phase        | the phase of constant/fluidProperties that is air          | yes      |         |
+/// | phase        | the phase of constant/fluidProperties that is air (not the first) | yes |     |
 /// | riseSpeed    | terminal rise speed through still water, m/s, > 0          | no       | 0.25    |
 /// | burst        | bubbles leave at the free surface                          | no       | yes     |
 /// | burstCover   | surface test: the fraction of the upper half's fluid, (0, 1) | no     | 0.3     |
