@@ -1,6 +1,7 @@
 #include "models/PairwiseSurfaceTension.h"
 
 #include "core/Parallel.h"
+#include "models/LatticeTension.h"
 
 #include <cmath>
 #include <sstream>
@@ -13,17 +14,7 @@ PairwiseSurfaceTension::PairwiseSurfaceTension(const Dictionary& dict)
 
 double PairwiseSurfaceTension::tensionPerStrength(double range, double spacing) {
     const PairwiseShape shape(static_cast<Real>(range));
-    const int n = static_cast<int>(std::ceil(range / spacing));
-    double sum = 0;
-    for (int a = -n; a <= n; ++a) {
-        for (int b = -n; b <= n; ++b) {
-            for (int c = 1; c <= n; ++c) {
-                const double r = spacing * std::sqrt(double(a * a + b * b + c * c));
-                sum += shape.potential(r) * spacing * c;
-            }
-        }
-    }
-    return -sum / (2 * spacing * spacing * spacing);
+    return latticeTensionPerStrength([&](double r) { return shape.potential(r); }, range, spacing);
 }
 
 double PairwiseSurfaceTension::strength(double range, double spacing) const {

@@ -61,7 +61,8 @@ public:
                           sph::VectorField& a) const override;
     std::string describe() const override;
 
-    /// sigma / s (1/m) for range H and lattice spacing d (m): the lattice sum above.
+    /// sigma / s (1/m) for range H and lattice spacing d (m): the lattice sum above
+    /// (latticeTensionPerStrength).
     static double tensionPerStrength(double range, double spacing);
     /// The strength s (N) that gives sigma for range H and spacing d.
     double strength(double range, double spacing) const;
