@@ -10,6 +10,8 @@
 # (250,047). PEER=0 skips SPlisHSPlasH, OURS=0 skips sphSolve. TENSION=GAMMA adds Akinci
 # et al. 2013's surface tension with that coefficient to both (the peer's
 # surfaceTensionMethod 2, our akinci2013 model), to measure what the model costs a step.
+# MODEL="type pairwise; sigma 0.0728;" adds that fluid model of ours (the peer has no
+# counterpart: run it with PEER=0).
 set -euo pipefail
 build=$(cd "$1" && pwd)
 threads=${2:-2}

@@ -62,7 +62,8 @@ neighbourSearch { type compactHashing; sortInterval 100; }
 boundary { type akinci2012; viscosity 0; }        // no wall friction, as the scene
 viscosity { type laplacian; }
 """ + (f"models {{ tension {{ type akinci2013; gamma {os.environ['TENSION']}; }} }}\n"
-       if os.environ.get("TENSION") else ""),
+       if os.environ.get("TENSION") else "")
+      + (f"models {{ extra {{ {os.environ['MODEL']} }} }}\n" if os.environ.get("MODEL") else ""),
     "system/sphSolution": header("sphSolution") + solution + "\n",
     "constant/fluidProperties": header("fluidProperties") +
     "phases (water); water { rho0 1000; nu 0.01; }\n",

@@ -12,7 +12,32 @@ namespace spindrift::models {
 struct PairwiseShape {
     explicit PairwiseShape(Real range)
         : H(range), k(Real(1.5) * std::numbers::pi_v<Real> / range) {}
-    Real phi(Real r) const { return r < H ? std::cos(k * r) : Real(0); }
+    /// cos(k r) as cos(3 pi / 4 + t) = -(cos t + sin t) / sqrt 2, t = k r - 3 pi / 4 in
+    /// [-3 pi / 4, 3 pi / 4], by their Taylor series to t^14 and t^13 (error below 2e-6):
+    /// multiplications the compiler can vectorise, where std::cos per pair is a call.
+    Real phi(Real r) const {
+        if (!(r < H)) {
+            return 0;
+        }
+        const Real t = k * r - Real(0.75) * std::numbers::pi_v<Real>;
+        const Real t2 = t * t;
+        Real c = Real(-1.0 / 87178291200.0);  // -1/14!
+        c = c * t2 + Real(1.0 / 479001600.0);
+        c = c * t2 - Real(1.0 / 3628800.0);
+        c = c * t2 + Real(1.0 / 40320.0);
+        c = c * t2 - Real(1.0 / 720.0);
+        c = c * t2 + Real(1.0 / 24.0);
+        c = c * t2 - Real(0.5);
+        c = c * t2 + 1;
+        Real s = Real(1.0 / 6227020800.0);  // 1/13!
+        s = s * t2 - Real(1.0 / 39916800.0);
+        s = s * t2 + Real(1.0 / 362880.0);
+        s = s * t2 - Real(1.0 / 5040.0);
+        s = s * t2 + Real(1.0 / 120.0);
+        s = s * t2 - Real(1.0 / 6.0);
+        s = s * t2 + 1;
+        return -(c + s * t) * std::numbers::sqrt2_v<Real> / 2;
+    }
     /// The potential u(r) = int_r^H phi: the work that moves a pair from r apart.
     double potential(double r) const {
         return r < H ? -(1 + std::sin(double(k) * r)) / double(k) : 0.0;

@@ -18,6 +18,12 @@ TEST(PairwiseSurfaceTension, ShapeRepelsBelowAThirdAttractsBeyondAndEndsAtTheRan
     EXPECT_NEAR(shape.phi(1.0f / 3), 0, 1e-6);
     EXPECT_LT(shape.phi(0.6f), 0);
     EXPECT_EQ(shape.phi(1.01f), 0);
+    // The series stands for cos(3 pi r / 2H) to float precision over the whole range.
+    for (int i = 0; i < 1000; ++i) {
+        const double r = i / 1000.0;
+        EXPECT_NEAR(shape.phi(static_cast<Real>(r)), std::cos(1.5 * std::numbers::pi * r), 3e-6)
+            << r;
+    }
     // u(r) = int_r^H phi: its slope is -phi, and it is zero at the range.
     const double r = 0.45, h = 1e-5;
     EXPECT_NEAR((shape.potential(r + h) - shape.potential(r - h)) / (2 * h), -shape.phi(0.45f),
