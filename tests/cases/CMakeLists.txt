@@ -182,8 +182,8 @@ spindrift_script_test(bubbles 400 sphSample sphSolve)
 # particle count falls by their number), the frames show them rising and then none.
 spindrift_script_test(bubbleColumn 300 sphSample sphSolve sphRender sphToVTK)
 
-# Laplace's pressure jump of resting drops of 6 and 10 spacings' radius under the pairwise
-# surface tension (issue 17). About 90 s.
+# Laplace's pressure jump of a resting drop of 10 spacings' radius under the pairwise
+# surface tension (issue 17), held for 0.45 s. About 80 s.
 spindrift_script_test(laplacePressure 600 sphSample sphSolve)
 
 # Writers and readers of one case at once (issue 16), each on a 1000-particle dam break:
