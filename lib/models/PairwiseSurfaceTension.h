@@ -61,7 +61,8 @@ struct PairwiseShape {
 ///
 /// (the continuum limit is Kirkwood and Buff's (pi n^2 / 8) int r^4 u' dr). The pull also
 /// compresses the fluid as a whole, the cohesive pressure (2 pi n^2 / 3) s int r^3 |phi|:
-/// the solver's pressure inside a drop is that plus Laplace's 2 sigma / R. The walls do
+/// the solver's pressure inside a drop is that plus Laplace's 2 sigma / R (on a drop of 10
+/// spacings +5%, drifting to -14% over 0.6 s as the order inside changes). The walls do
 /// not pull (no adhesion: akinci2013 has it). The cohesive pressure also gives the particles
 /// a crystal's stiffness, some 20 times the Laplace pressure of a drop of 10 spacings'
 /// radius, so a drop's shape oscillations ring at the lattice's elastic frequency rather
