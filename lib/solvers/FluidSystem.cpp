@@ -369,21 +369,6 @@ void FluidSystem::accelerations(const K& k,
     parallelFor(0, n, [&](std::int64_t i) {
         const Real ui = pv.UX[i], vi = pv.UY[i], wi = pv.UZ[i];
         Real ax = g.x(), ay = g.y(), az = g.z();
-        if constexpr (Multiphase) {
-            const auto pi = static_cast<std::size_t>(phase[i]);
-            Real w = phaseWeight_[pi];
-            if (!dispersedPhases_.empty() && dispersedPhases_[pi]) {
-                // A dispersed particle takes no pressure from the fluid around it (so that
-                // it passes between the carrier's particles, which it still pushes aside: it
-                // counts in their densities), only the buoyancy that pressure gives at rest,
-                // the carrier's weight, as far as it is immersed (rho / rho0, at most 1): out
-                // of the water a bubble no longer rises.
-                w -= std::min(Real(1), rho[i] / restDensity());
-            }
-            ax *= w;
-            ay *= w;
-            az *= w;
-        }
         Real qi = 0;
         if constexpr (WithPressure) {
             qi = q[i];
@@ -398,11 +383,21 @@ void FluidSystem::accelerations(const K& k,
             const auto pi = static_cast<std::size_t>(phase[i]);
             pairScale = plain ? Real(1) : 1 / ratio[pi];
             wallScale = plain ? ratio[pi] : 1 / ratio[pi];
-            if (!dispersedPhases_.empty() && dispersedPhases_[pi]) {
-                pairScale = 0;  // buoyancy instead (phaseWeight_); the walls still hold it
-            }
             nuRow = pairViscosity_.data() + pi * np;
             nuWallI = wallViscosity_[pi];
+            Real w = phaseWeight_[pi];
+            if (!dispersedPhases_.empty() && dispersedPhases_[pi]) {
+                // A dispersed particle takes no pressure from the fluid around it (so that
+                // it passes between the carrier's particles, which it still pushes aside: it
+                // counts in their densities; the walls still hold it), only the buoyancy
+                // that pressure gives at rest, the carrier's weight, as far as it is immersed
+                // (rho / rho0, at most 1): out of the water a bubble no longer rises.
+                pairScale = 0;
+                w -= std::min(Real(1), rho[i] / restDensity());
+            }
+            ax *= w;
+            ay *= w;
+            az *= w;
         }
         // sum over a list of pairs of c(pair) grad W: one kernel gradient per pair serves
         // viscosity (eq. 8) and pressure (eq. 6); v_ij . x_ij / (r^2 + eps) is the viscous

@@ -83,8 +83,9 @@ def main():
               "bubbles" % (counts[0], counts[-1], bubbles))
 
         # While they rise (0.16 s) the bubbles' red (about (100-120, 2, 15-35) lit) shows
-        # between the water's particles, 0.4% of a full-size frame's pixels; at the end
-        # there is none (the tank's grey, the water's blue and the sky hold no such red).
+        # between the water's particles: measured 0.31% of these frames' pixels (0.4% of the
+        # tutorial's), so 0.2% is two thirds of it; at the end there is none (the tank's
+        # grey, the water's blue and the sky hold no such red).
         early, late = red_share(os.path.join(frames, "side_0.16.png")), \
             red_share(os.path.join(frames, "side_%s.png" % times[-1]))
         check(early > 0.002 and late == 0,

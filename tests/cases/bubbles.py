@@ -157,8 +157,9 @@ def main():
         if ok:
             start = field_values(os.path.join(root, "0", "fluid", "phase"))
             bubbles = sum(1 for q in start if q == 1)
-            # 15% of the box's 6 x 7 x 5 points, binomial: 32 +- 5.
-            check(15 < bubbles < 50, "sphSample scatters %d bubbles through the water" % bubbles)
+            # 15% of the box's 315 cm^3, about 300 lattice points: binomial 45 +- 6 (measured
+            # 36, seeded); four deviations either side.
+            check(20 < bubbles < 70, "sphSample scatters %d bubbles through the water" % bubbles)
             # While they rise (0.1-0.3 s, before the first reach the surface).
             rise = [relative_rise(root, t) for t in ("0.1", "0.2", "0.3")]
             mean = sum(r * n for r, n in rise) / max(1, sum(n for _, n in rise))

@@ -60,7 +60,7 @@ def main():
         frames = os.path.join(case, "postProcessing", "sphRender", "side")
         series = open(os.path.join(case, "VTK", "fluid.pvd")).read()
         check(len(times) == 21 and all(os.path.isfile(os.path.join(frames, "side_%s.png" % t))
-                                      and '"%s"' % t.rstrip(".") in series for t in times),
+                                      and 'timestep="%s"' % t in series for t in times),
               "a frame and a VTK series entry for each of the 21 write times",
               "%d times" % len(times))
 

@@ -55,14 +55,9 @@ TEST(AkinciSurfaceTension, KeepsTheMomentumOfTheFluid) {
     // Every pair force is antisymmetric (K_ij = K_ji), so the accelerations of equal
     // masses sum to zero; float sums of ~343 terms of size |a| leave ~1e-5 |a|.
     const sph::VectorField a = accelerations(Block(), 0.5f);
-    Vec3 sum = Vec3::Zero();
-    Real largest = 0;
-    for (std::size_t i = 0; i < a.size(); ++i) {
-        sum += a[i];
-        largest = std::max(largest, a[i].norm());
-    }
-    EXPECT_GT(largest, 0);
-    EXPECT_LT(sum.norm(), 1e-4f * largest);
+    const test::FieldSum total = test::sumOf(a);
+    EXPECT_GT(total.largest, 0);
+    EXPECT_LT(total.sum.norm(), 1e-4f * total.largest);
 }
 
 TEST(AkinciSurfaceTension, PullsTheSurfaceInAndLeavesTheInteriorAlone) {

@@ -59,11 +59,7 @@ TEST(DispersedBubbles, DragPullsABubbleTowardsItsWaterAndKeepsTheMomentum) {
     EXPECT_LT(a[Block::at(3, 3, 3)].y(), -0.8f * 9.81f);
     EXPECT_GT(a[Block::at(3, 3, 3)].y(), -1.0f * 9.81f);
     // Equal masses: the water's pulls sum to minus the bubbles' (float rounding only).
-    Vec3 sum = Vec3::Zero();
-    for (std::size_t i = 0; i < a.size(); ++i) {
-        sum += a[i];
-    }
-    EXPECT_LT(sum.norm(), 1e-4f * a[Block::at(3, 3, 3)].norm());
+    EXPECT_LT(test::sumOf(a).sum.norm(), 1e-4f * a[Block::at(3, 3, 3)].norm());
     EXPECT_GT(a[Block::at(3, 4, 3)].y(), 0);  // the water above is dragged up
 }
 

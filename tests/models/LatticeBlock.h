@@ -2,6 +2,7 @@
 
 #include "models/FluidModel.h"
 
+#include <algorithm>
 #include <cstddef>
 #include <vector>
 
@@ -39,5 +40,20 @@ struct LatticeBlock {
     static std::size_t at(int i, int j, int k) { return std::size_t(i + n * (j + n * k)); }
     static Index centre() { return static_cast<Index>(at(3, 3, 3)); }
 };
+
+/// The sum of a field's vectors and its largest length: for equal masses, whether a
+/// model's pair forces keep the momentum (the sum, against float rounding of the largest).
+struct FieldSum {
+    Vec3 sum = Vec3::Zero();
+    Real largest = 0;
+};
+inline FieldSum sumOf(const sph::VectorField& a) {
+    FieldSum s;
+    for (std::size_t i = 0; i < a.size(); ++i) {
+        s.sum += a[i];
+        s.largest = std::max(s.largest, a[i].norm());
+    }
+    return s;
+}
 
 }  // namespace spindrift::models::test

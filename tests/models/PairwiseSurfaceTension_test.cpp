@@ -77,15 +77,10 @@ sph::VectorField accelerations(const Block& b, Real sigma) {
 TEST(PairwiseSurfaceTension, KeepsMomentumPullsTheSurfaceInAndLeavesTheInteriorAlone) {
     const Block b;
     const sph::VectorField a = accelerations(b, 0.07f);
-    Vec3 sum = Vec3::Zero();
-    Real largest = 0;
-    for (std::size_t i = 0; i < a.size(); ++i) {
-        sum += a[i];
-        largest = std::max(largest, a[i].norm());
-    }
     // Equal and opposite pair forces on equal masses: float rounding of ~343 terms only.
-    EXPECT_GT(largest, 0);
-    EXPECT_LT(sum.norm(), 1e-4f * largest);
+    const test::FieldSum total = test::sumOf(a);
+    EXPECT_GT(total.largest, 0);
+    EXPECT_LT(total.sum.norm(), 1e-4f * total.largest);
     const Real face = a[Block::at(3, 3, 0)].norm();
     EXPECT_LT(a[Block::at(3, 3, 3)].norm(), 1e-4f * face);
     EXPECT_GT(a[Block::at(3, 3, 0)].z(), 0);
