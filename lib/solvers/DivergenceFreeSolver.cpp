@@ -94,7 +94,7 @@ void DivergenceFreeSolver::prepare(const K& k, FluidSystem& system) {
     });
     prepared_ = true;
     preparedFor_ = &system;
-    preparedSize_ = n;
+    preparedChanges_ = system.particleChanges();
     preparedUpdate_ = system.search().updates();
 }
 
@@ -241,9 +241,10 @@ PressureStats DivergenceFreeSolver::step(FluidSystem& system, Real dt) {
         fluid.addScalar("kappaV");
     }
     // The previous step's end left lists, densities and alpha of these positions, unless
-    // this is the first step or the walls moved since (then the lists are rebuilt, without
-    // reordering), or someone rebuilt the lists since (and may have reordered the fluid).
-    if (!prepared_ || preparedFor_ != &system || preparedSize_ != fluid.size() ||
+    // this is the first step, the walls moved or particles came or went since (then the
+    // lists are rebuilt, without reordering), or someone rebuilt the lists since (and may
+    // have reordered the fluid).
+    if (!prepared_ || preparedFor_ != &system || preparedChanges_ != system.particleChanges() ||
         system.hasMovingBoundaries()) {
         stats.neighbourSearchTime += system.refreshNeighbours();
         std::visit([&](const auto& k) { prepare(k, system); }, system.kernel());

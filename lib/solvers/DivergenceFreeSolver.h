@@ -111,8 +111,8 @@ private:
     Settings settings_;
     bool prepared_ = false;  ///< lists, densities, alpha, sums are of the current positions
     const FluidSystem* preparedFor_ = nullptr;
-    std::size_t preparedSize_ = 0;
-    std::int64_t preparedUpdate_ = -1;  ///< the search's update count at prepare()
+    std::int64_t preparedChanges_ = -1;  ///< the system's particleChanges() at prepare()
+    std::int64_t preparedUpdate_ = -1;   ///< the search's update count at prepare()
     int divergenceIterations_ = 0;
     double divergenceError_ = 0;
 

@@ -534,8 +534,13 @@ std::size_t FluidSystem::removeLeavingParticles() {
             marked += m->markRemovals(v, rho, remove);
         }
     }
-    if (marked == 0) {
-        return 0;
+    return marked == 0 ? 0 : removeParticles(remove);
+}
+
+std::size_t FluidSystem::removeParticles(const std::vector<unsigned char>& remove) {
+    if (remove.size() != fluid_.size()) {
+        throw Error("FluidSystem::removeParticles: " + std::to_string(remove.size()) +
+                    " flags for " + std::to_string(fluid_.size()) + " particles");
     }
     std::vector<Index> kept;
     kept.reserve(fluid_.size());
@@ -545,8 +550,41 @@ std::size_t FluidSystem::removeLeavingParticles() {
         }
     }
     const std::size_t removed = fluid_.size() - kept.size();
-    fluid_.keep(kept);
+    if (removed > 0) {
+        fluid_.keep(kept);
+        ++particleChanges_;
+    }
     return removed;
+}
+
+void FluidSystem::addParticles(const std::vector<Vec3>& x,
+                               const std::vector<Vec3>& u,
+                               const std::vector<Index>& id,
+                               const std::vector<Index>& phase) {
+    const std::size_t added = x.size();
+    if (u.size() != added || id.size() != added || phase.size() != added) {
+        throw Error(
+            "FluidSystem::addParticles: positions, velocities, ids and phases differ "
+            "in count");
+    }
+    if (added == 0) {
+        return;
+    }
+    const std::size_t first = fluid_.size();
+    fluid_.resize(first + added);
+    auto& positions = fluid_.positions();
+    auto& velocities = fluid_.vector("U");
+    auto& ids = fluid_.label("id");
+    auto& phases = fluid_.label("phase");
+    auto& rho = fluid_.scalar("rho");
+    for (std::size_t k = 0; k < added; ++k) {
+        positions.set(first + k, x[k]);
+        velocities.set(first + k, u[k]);
+        ids[first + k] = id[k];
+        phases[first + k] = phase[k];
+        rho[first + k] = restDensity();
+    }
+    ++particleChanges_;
 }
 
 PairView FluidSystem::pairs() const {

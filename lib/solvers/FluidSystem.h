@@ -215,6 +215,20 @@ public:
     /// bursting at the surface) and returns how many left. The neighbour lists are stale
     /// afterwards until the next step rebuilds them.
     std::size_t removeLeavingParticles();
+    /// Removes the fluid particles with remove[i] != 0 (one entry per particle), keeping the
+    /// others in order, and returns how many left. The lists are stale afterwards.
+    std::size_t removeParticles(const std::vector<unsigned char>& remove);
+    /// Appends fluid particles (emitters): positions (m), velocities (m/s), ids (unique,
+    /// never used before) and phases, one each; rho starts at the rest density of the
+    /// sums, p at 0, every other attribute at its initial value. The lists are stale
+    /// afterwards.
+    void addParticles(const std::vector<Vec3>& x,
+                      const std::vector<Vec3>& u,
+                      const std::vector<Index>& id,
+                      const std::vector<Index>& phase);
+    /// How many times particles were added or removed: a solver that keeps per-particle
+    /// data of the previous step (DFSPH) rebuilds it when this changed.
+    std::int64_t particleChanges() const { return particleChanges_; }
 
     /// Places the moving walls at their pose of time t (s): world positions, normals and
     /// the body velocity at each particle, then rebuilds the boundary grid. Does nothing
@@ -323,6 +337,7 @@ private:
     sph::NeighbourSearch search_;
     FluidSettings settings_;
     std::int64_t step_ = -1;
+    std::int64_t particleChanges_ = 0;
     long leakedEver_ = 0;
     mutable std::vector<Real> scratch_;  ///< p / rho^2 per particle
     /// Multiphase only, by phase label: rho0_p / restDensity(); kViscosityFactor times the

@@ -241,10 +241,20 @@ void Simulation::readCase(const models::FluidModelRegistry* models) {
             dispersed[p] = dispersed[p] || fluidProperties_.phases()[p].name == name;
         }
     }
+    // Emitters and sinks, whose phases count as used from the start.
+    sources_ = ParticleSources(solution, spacing, fluidProperties_);
+    sources_.restore(case_.path(startName_), start.value,
+                     fluid.has("id") ? fluid.label("id") : std::vector<Index>());
     // Phases: the first carrier (not dispersed) the particles carry is the reference
     // density and mass; when the phases used differ in rho0 or nu, each particle's phase
     // gives its own (FluidSystem::multiphase).
-    const std::vector<Index> used = phasesUsed(fluid);
+    std::vector<Index> used = phasesUsed(fluid);
+    for (const Index p : sources_.phases()) {
+        if (std::find(used.begin(), used.end(), p) == used.end()) {
+            used.push_back(p);
+        }
+    }
+    std::sort(used.begin(), used.end());
     Index reference = used.empty() ? 0 : used.front();
     for (const Index p : used) {
         if (!dispersed[static_cast<std::size_t>(p)]) {
@@ -371,6 +381,9 @@ void Simulation::logSetup() {
     for (const auto& m : s.fluidModels()) {
         log_.info("Model    : ", m->describe());
     }
+    for (const std::string& line : sources_.describe()) {
+        log_.info("Source   : ", line);
+    }
     log_.info("Gravity  : (", s.gravity().x(), " ", s.gravity().y(), " ", s.gravity().z(),
               ") m/s^2");
     log_.info("End      : ", control_.settings().endTime, " s; blow-up speed limit ", speedLimit_,
@@ -379,8 +392,11 @@ void Simulation::logSetup() {
 
 double Simulation::chooseDeltaT() {
     const FluidSystem& s = *system_;
-    const auto choice = timeStep_.next(proposedDeltaT_, s.maxSpeed(), s.spacing(), s.settings().nu,
-                                       solver_->maxDeltaT(s));
+    // An emitter's jet limits the step before its first particle exists.
+    const Real speed =
+        std::max(s.maxSpeed(), static_cast<Real>(sources_.maxSpeed(control_.value())));
+    const auto choice =
+        timeStep_.next(proposedDeltaT_, speed, s.spacing(), s.settings().nu, solver_->maxDeltaT(s));
     if (choice.deltaT < timeStep_.minDeltaT()) {
         throw Error("step " + std::to_string(control_.index() + 1) +
                     " (t = " + formatNumber("%.6g", control_.value()) + " s): the time step " +
@@ -430,6 +446,9 @@ void Simulation::writeTime(const std::string& name) {
     time.set("deltaT", proposedDeltaT_);
     time.set("iterations", timeStep_.lastIterations());
     time.write(dir.setPath("uniform") / "time");
+    if (sources_.worthWriting()) {
+        sources_.write(dir.setPath("uniform") / "particles");
+    }
     dir.commit();
     for (const std::string& old : control_.recordWrite(name)) {
         removeDirectoryAtomically(case_.path(old));
@@ -519,6 +538,14 @@ int Simulation::run() {
         if (const std::size_t left = s.removeLeavingParticles(); left > 0) {
             log_.info(left, " particles left the fluid at t = ", control_.timeName(), " (",
                       s.size(), " remain)");
+            sources_.recordRemoved(left);
+            st.removed += static_cast<long>(left);
+        }
+        // Then the sinks and emitters: the count written is what the next step starts with.
+        if (!sources_.empty()) {
+            const ParticleSources::Change change = sources_.apply(control_.value(), s);
+            st.created = static_cast<long>(change.created);
+            st.removed += static_cast<long>(change.removed);
         }
         st.particles = s.size();
         checkTimer.stop();
@@ -534,6 +561,9 @@ int Simulation::run() {
                   "  densityErr = ", formatNumber("%.3f", st.avgDensityError), "% (max ",
                   formatNumber("%.3f", st.maxDensityError),
                   "%)  maxU = ", formatNumber("%.3g", maxSpeed), "  leaked = ", st.leaked,
+                  sources_.empty() ? std::string()
+                                   : "  created = " + std::to_string(st.created) +
+                                         "  removed = " + std::to_string(st.removed),
                   "  clock = ", formatNumber("%.2f", st.clockTime), " s");
         if (s.leakedEver() > leakedBefore) {
             log_.warning(s.leakedEver() - leakedBefore,
@@ -559,6 +589,9 @@ int Simulation::run() {
         }
     }
     progress.finish();
+    for (const std::string& line : sources_.summary()) {
+        log_.info("Source   : ", line);
+    }
     log_.info("End of run at t = ", control_.timeName(), " after ", control_.index(), " steps; ",
               writes, " times written; ", s.leakedEver(), " particles ever behind a wall");
     return 0;

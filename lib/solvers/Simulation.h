@@ -5,6 +5,7 @@
 #include "core/FluidProperties.h"
 #include "core/Log.h"
 #include "solvers/FluidSystem.h"
+#include "solvers/ParticleSources.h"
 #include "solvers/PressureSolver.h"
 #include "solvers/RunControl.h"
 #include "solvers/SolverInfo.h"
@@ -94,6 +95,7 @@ private:
     TimeStepControl timeStep_;
     FluidProperties fluidProperties_;
     std::unique_ptr<FluidSystem> system_;
+    ParticleSources sources_;
     std::unique_ptr<PressureSolver> solver_;
     std::unique_ptr<SolverInfo> info_;
     std::vector<std::string> bodyNames_;

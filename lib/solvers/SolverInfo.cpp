@@ -11,7 +11,7 @@ namespace spindrift::solvers {
 
 const char* SolverInfo::header() {
     return "Time deltaT particles avgDensityError maxDensityError iterations neighbourSearch "
-           "pressure wallTime leaked maxSpeed clockTime";
+           "pressure wallTime leaked maxSpeed clockTime created removed";
 }
 
 SolverInfo::SolverInfo(const std::filesystem::path& caseDir, const std::string& startTimeName) {
@@ -23,17 +23,18 @@ SolverInfo::SolverInfo(const std::filesystem::path& caseDir, const std::string& 
     if (ec || !out_) {
         throw Error(path_.string() + ": cannot create the solver record");
     }
-    out_ << "# " << header() << '\n' << "# [s] [s] [] [%] [%] [] [s] [s] [s] [] [m/s] [s]\n";
+    out_ << "# " << header() << '\n' << "# [s] [s] [] [%] [%] [] [s] [s] [s] [] [m/s] [s] [] []\n";
     out_.flush();
 }
 
 std::string SolverInfo::write(const StepStats& s) {
     // %.10g keeps the time exact enough to tell steps of 1e-6 s apart at t = 1000 s.
     char line[320];
-    std::snprintf(line, sizeof line, "%.10g %.6e %ld %.6e %.6e %d %.6e %.6e %.6e %ld %.6e %.6e\n",
-                  s.time, s.deltaT, s.particles, s.avgDensityError, s.maxDensityError, s.iterations,
+    std::snprintf(line, sizeof line,
+                  "%.10g %.6e %ld %.6e %.6e %d %.6e %.6e %.6e %ld %.6e %.6e %ld %ld\n", s.time,
+                  s.deltaT, s.particles, s.avgDensityError, s.maxDensityError, s.iterations,
                   s.neighbourSearchTime, s.pressureTime, s.wallTime, s.leaked, s.maxSpeed,
-                  s.clockTime);
+                  s.clockTime, s.created, s.removed);
     errno = 0;
     out_ << line;
     out_.flush();

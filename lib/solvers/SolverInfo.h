@@ -20,6 +20,8 @@ struct StepStats {
     double clockTime = 0;            ///< s of wall time since the run started
     long leaked = 0;                 ///< fluid particles outside the walls after the step
     double maxSpeed = 0;             ///< m/s
+    long created = 0;                ///< fluid particles the emitters made in the step
+    long removed = 0;                ///< fluid particles that left in the step (sinks, bubbles)
 };
 
 /// `postProcessing/sphSolve/<startTime>/solverInfo.dat`: one line per step, whitespace
@@ -28,8 +30,8 @@ struct StepStats {
 ///
 /// ```
 /// # Time deltaT particles avgDensityError maxDensityError iterations neighbourSearch
-///   pressure wallTime leaked maxSpeed clockTime                     (one line in the file)
-/// # [s] [s] [] [%] [%] [] [s] [s] [s] [] [m/s] [s]
+///   pressure wallTime leaked maxSpeed clockTime created removed    (one line in the file)
+/// # [s] [s] [] [%] [%] [] [s] [s] [s] [] [m/s] [s] [] []
 /// ```
 /// A restarted run writes to the folder of its own start time, as OpenFOAM does, so that
 /// the record of the first run is kept. Each line is flushed, so the file can be followed

@@ -115,8 +115,8 @@ def main():
         check(all(complete(case, t) for t in ("0.05", "0.1")), "time folders are complete")
         info = os.path.join(case, "postProcessing", "sphSolve", "0", "solverInfo.dat")
         rows = [l.split() for l in open(info) if not l.startswith("#")]
-        check(len(rows) == len(steps) and all(len(r) == 12 for r in rows),
-              "solverInfo.dat: a row of 12 columns per step")
+        check(len(rows) == len(steps) and all(len(r) == 14 for r in rows),
+              "solverInfo.dat: a row of 14 columns per step")
         check(all(r[9] == "0" for r in rows), "no fluid particle behind a wall")
         check("Threads" in p.stdout and "Solver   : SESPH" in p.stdout, "banner and set-up")
 
