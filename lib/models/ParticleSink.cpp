@@ -11,8 +11,7 @@ namespace spindrift::models {
 namespace {
 
 std::string vec(const Vec3d& v) {
-    return "(" + formatNumber("%g", v.x()) + " " + formatNumber("%g", v.y()) + " " +
-           formatNumber("%g", v.z()) + ")";
+    return formatNumber("(%g ", v.x()) + formatNumber("%g ", v.y()) + formatNumber("%g)", v.z());
 }
 
 class BoxSink final : public ParticleSink {

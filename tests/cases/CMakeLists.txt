@@ -182,6 +182,13 @@ spindrift_script_test(bubbles 400 sphSample sphSolve)
 # particle count falls by their number), the frames show them rising and then none.
 spindrift_script_test(bubbleColumn 300 sphSample sphSolve sphRender sphToVTK)
 
+# The fountain tutorial (issue 18) by its own Allrun in a temporary copy, to 2 s: the
+# nozzle emits rate x time within half a particle, ids stay unique and fresh, the overflow
+# keeps the level, every tool (and ParaView) follows the changing count; a restart across
+# emission and removal gives the same bytes; every solver emits; bad input is refused.
+# About 90 s.
+spindrift_script_test(fountain 400 sphSample sphSolve sphSurface sphFoam sphRender sphToVTK)
+
 # Laplace's pressure jump of a resting drop of 10 spacings' radius under the pairwise
 # surface tension (issue 17), held for 0.45 s. About 80 s.
 spindrift_script_test(laplacePressure 600 sphSample sphSolve)
