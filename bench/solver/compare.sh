@@ -11,7 +11,9 @@
 # et al. 2013's surface tension with that coefficient to both (the peer's
 # surfaceTensionMethod 2, our akinci2013 model), to measure what the model costs a step.
 # MODEL="type pairwise; sigma 0.0728;" adds that fluid model of ours (the peer has no
-# counterpart: run it with PEER=0).
+# counterpart: run it with PEER=0). SOURCES=1 adds, to ours, a nozzle pouring down from
+# (1 2 0) (a disc of 0.1 m at 2 m/s) and a sink over the far end of the floor, to measure
+# what emitting and deleting cost a step (the `sources` line of the timing table).
 set -euo pipefail
 build=$(cd "$1" && pwd)
 threads=${2:-2}
@@ -58,11 +60,18 @@ fi
 if [ "${OURS:-1}" = 1 ]; then
     echo "== sphSolve $ours_method, N = $n, $threads threads, $seconds s simulated"
     python3 "$here/makeCase.py" "$work/ours" "$seconds" "$ours_method" "$n"
+    if [ "${SOURCES:-0}" = 1 ]; then
+        cat >> "$work/ours/system/sphSolution" <<'EOF'
+emitters { nozzle { type disc; centre (1 2 0); direction (0 -1 0); radius 0.1; speed 2; } }
+sinks { end { type box; min (1.7 0 -1); max (3 0.4 1); } }
+EOF
+    fi
     "$build/bin/sphSample" -case "$work/ours" > "$work/ours/log.sphSample" 2>&1
     grep -E "particles" "$work/ours/log.sphSample" | head -3
     /usr/bin/time -f "ours wall %e s, cpu %U s, peak %M kB" \
       "$build/bin/sphSolve" -case "$work/ours" -threads "$threads" > "$work/ours/log.sphSolve" 2>&1 || true
     tail -1 "$work/ours/log.sphSolve"
+    grep -E "^ +(solve|checks|sources) |^Source " "$work/ours/log.sphSolve" || true
 fi
 
 python3 - "$work" "$seconds" <<'PY'

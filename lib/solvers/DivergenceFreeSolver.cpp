@@ -260,6 +260,9 @@ PressureStats DivergenceFreeSolver::step(FluidSystem& system, Real dt) {
     stats.pressureTime += secondsSince(t0);
     system.integrate(a, dt);
 
+    // Particles born and deleted at the step's end join the lists built now, which the
+    // next step starts from.
+    system.applyParticleChanges();
     stats.neighbourSearchTime += system.updateNeighbours();
     t0 = std::chrono::steady_clock::now();
     std::visit([&](const auto& k) { prepare(k, system); }, system.kernel());

@@ -11,6 +11,7 @@
 #include "sph/VectorField.h"
 
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <memory>
 #include <string>
@@ -209,7 +210,25 @@ public:
     double refreshNeighbours();
     /// The index of the step about to be taken (steps since the case's first time); -1
     /// (the default) lets the search count its own updates instead.
-    void setStep(std::int64_t index) { step_ = index; }
+    void setStep(std::int64_t index) {
+        step_ = index;
+        particleChangesDone_ = false;
+    }
+
+    /// What creates and deletes particles at the end of a step (the case's emitters and
+    /// sinks), set by the simulation; called at most once per step (setStep() re-arms it).
+    using ParticleChangeHook = std::function<void(FluidSystem&)>;
+    void setParticleChangeHook(ParticleChangeHook hook) { particleChangeHook_ = std::move(hook); }
+    /// Runs the hook if it has not run in this step: at the step's end, after the particles
+    /// moved. A solver that rebuilds its lists at the end of its step for the next one
+    /// (DFSPH) calls this first, so that the lists it keeps hold the new particles and need
+    /// no second search; for the others the simulation calls it after the step.
+    void applyParticleChanges() {
+        if (particleChangeHook_ && !particleChangesDone_) {
+            particleChangesDone_ = true;
+            particleChangeHook_(*this);
+        }
+    }
 
     /// Removes the fluid particles the models mark (FluidModel::markRemovals: bubbles
     /// bursting at the surface) and returns how many left. The neighbour lists are stale
@@ -338,6 +357,8 @@ private:
     FluidSettings settings_;
     std::int64_t step_ = -1;
     std::int64_t particleChanges_ = 0;
+    ParticleChangeHook particleChangeHook_;
+    bool particleChangesDone_ = false;
     long leakedEver_ = 0;
     mutable std::vector<Real> scratch_;  ///< p / rho^2 per particle
     /// Multiphase only, by phase label: rho0_p / restDensity(); kViscosityFactor times the

@@ -290,6 +290,12 @@ void Simulation::readCase(const models::FluidModelRegistry* models) {
     for (auto& m : fluidModels) {
         system_->addModel(std::move(m));
     }
+    if (!sources_.empty()) {
+        system_->setParticleChangeHook([this](FluidSystem& s) {
+            auto timer = log_.timer("sources");
+            stepChange_ = sources_.apply(stepEnd_, s);
+        });
+    }
     solver_ = pressureSolvers().create(solution.subDict("pressureSolver"), *system_);
     if (otherDensity && !solver_->carriesDensityRatios()) {
         throw Error::at(otherDensity->rho0At, otherDensity->name + "/rho0",
@@ -486,6 +492,8 @@ int Simulation::run() {
         const auto stepStart = std::chrono::steady_clock::now();
         const double dt = chooseDeltaT();
         s.setStep(control_.index());
+        stepChange_ = {};
+        stepEnd_ = control_.value() + dt;
         auto solveTimer = log_.timer("solve");
         const PressureStats ps = solver_->step(s, static_cast<Real>(dt));
         solveTimer.stop();
@@ -541,12 +549,11 @@ int Simulation::run() {
             sources_.recordRemoved(left);
             st.removed += static_cast<long>(left);
         }
-        // Then the sinks and emitters: the count written is what the next step starts with.
-        if (!sources_.empty()) {
-            const ParticleSources::Change change = sources_.apply(control_.value(), s);
-            st.created = static_cast<long>(change.created);
-            st.removed += static_cast<long>(change.removed);
-        }
+        // Then the sinks and emitters, unless the solver ran them at its step's end: the
+        // count written is what the next step starts with.
+        s.applyParticleChanges();
+        st.created = static_cast<long>(stepChange_.created);
+        st.removed += static_cast<long>(stepChange_.removed);
         st.particles = s.size();
         checkTimer.stop();
         st.maxSpeed = maxSpeed;

@@ -96,6 +96,8 @@ private:
     FluidProperties fluidProperties_;
     std::unique_ptr<FluidSystem> system_;
     ParticleSources sources_;
+    ParticleSources::Change stepChange_;  ///< what the sources did in this step
+    double stepEnd_ = 0;                  ///< s, the time the step in progress ends at
     std::unique_ptr<PressureSolver> solver_;
     std::unique_ptr<SolverInfo> info_;
     std::vector<std::string> bodyNames_;

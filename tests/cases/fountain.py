@@ -107,7 +107,7 @@ def check_tutorial(work):
               "t = %s: %d particles due (R t = %.1f), %d created + %d blocked"
               % (t, taken, RATE * float(t), created, blocked))
         # A few of the jet's own particles, fanned out at its head and falling back, hold
-        # a column's place (measured: 2 of 390 by 0.2 s, 55 of 3900 by 2 s).
+        # a column's place (measured: 5 of 390 by 0.2 s, 63 of 3900 by 2 s).
         check(blocked <= 0.02 * taken, "t = %s: %d of %d blocked (at most 2%%)"
               % (t, blocked, taken))
         counts[t] = state
@@ -142,7 +142,7 @@ def check_tutorial(work):
     # Level: the water rises until it reaches the overflow's sill, a spacing above the
     # still top layer, then holds there while the jet pours in. Without the overflow the
     # jet's R V = 1.95 l/s would raise it by 1.95 cm in the last 0.6 s alone; with it the
-    # level of 1.4 to 2 s stays within 1.5 mm (measured 0.1065 to 0.1072 m, from 0.0988 at
+    # level of 1.4 to 2 s stays within 1.5 mm (measured 0.1057 to 0.1067 m, from 0.0988 at
     # the start: the volume-equivalent level sits a spacing below the surface), and the
     # rise stays below the sill's spacing plus 3 mm of waves.
     start = pool_level(case, "0")
@@ -220,7 +220,7 @@ def check_restart(work):
           "files differing: %s" % sorted(k for k in first if first[k] != again.get(k)))
 
 
-SOLVERS = ["SESPH", "IISPH", "PCISPH", "PBF", "ISPH"]
+SOLVERS = ["SESPH", "IISPH", "PCISPH", "LPSPH", "PBF", "ISPH"]  # and the tutorial's DFSPH
 
 
 def check_solvers_and_errors(work):

@@ -175,10 +175,12 @@ TEST(Simulation, WritesSolverInfoAndTimeState) {
         while (s >> x) {
             v.push_back(x);
         }
-        ASSERT_EQ(v.size(), 12u) << line;
+        ASSERT_EQ(v.size(), 14u) << line;
         EXPECT_GT(v[0], lastTime);
         EXPECT_EQ(v[2], 96);  // particles
         EXPECT_EQ(v[9], 0);   // leaked
+        EXPECT_EQ(v[12], 0);  // created
+        EXPECT_EQ(v[13], 0);  // removed
         lastTime = v[0];
         ++rows;
     }
