@@ -11,9 +11,9 @@
 # et al. 2013's surface tension with that coefficient to both (the peer's
 # surfaceTensionMethod 2, our akinci2013 model), to measure what the model costs a step.
 # MODEL="type pairwise; sigma 0.0728;" adds that fluid model of ours (the peer has no
-# counterpart: run it with PEER=0). SOURCES=1 adds, to ours, a nozzle pouring down from
-# (1 2 0) (a disc of 0.1 m at 2 m/s) and a sink over the far end of the floor, to measure
-# what emitting and deleting cost a step (the `sources` line of the timing table).
+# counterpart: run it with PEER=0). SOURCES=1 adds a nozzle pouring down from (1 2 0) (a
+# disc of 0.1 m at 2 m/s) to both, and to ours a sink over the far end of the floor (the
+# peer has none), to measure what emitting and deleting cost a step (our `sources` line).
 set -euo pipefail
 build=$(cd "$1" && pwd)
 threads=${2:-2}
@@ -43,6 +43,22 @@ for m in scene["Materials"]:
 json.dump(scene, open(path, "w"), indent=2)
 PY
     fi
+    if [ "${SOURCES:-0}" = 1 ]; then
+        # The same nozzle: a circle of 8 particles across (0.21 m) at (1 2 0) emitting
+        # down (the peer emits along its local x: turned by -90 degrees about z) at 2 m/s.
+        # The peer has no sink region (only its reuse box for emitted particles).
+        python3 - "$work/splishsplash/scenes/$scene.json" <<'PY'
+import json, math, sys
+path = sys.argv[1]
+scene = json.load(open(path))
+scene["Emitters"] = [{"width": 8, "translation": [1, 2, 0], "rotationAxis": [0, 0, 1],
+                      "rotationAngle": -math.pi / 2, "velocity": 2, "type": 1}]
+for m in scene["Materials"]:
+    m["maxEmitterParticles"] = 10000
+    m["emitterReuseParticles"] = False
+json.dump(scene, open(path, "w"), indent=2)
+PY
+    fi
     echo "== SPlisHSPlasH $scene, $threads threads, $seconds s simulated"
     ( cd "$work" && /usr/bin/time -f "peer wall %e s, cpu %U s, peak %M kB" \
       env LD_PRELOAD=/usr/lib/x86_64-linux-gnu/libGLdispatch.so.0 OMP_NUM_THREADS="$threads" \
@@ -53,8 +69,12 @@ b.init(['x', '--no-gui', '--no-initial-pause', '--stopAt', '$seconds', '--output
         '$work/out', os.path.abspath('splishsplash/scenes/$scene.json')], 'b')
 b.initSimulation()
 t0 = time.time(); b.runSimulation(); print('peer loop %.3f s' % (time.time() - t0))
+try:
+    print('peer active particles %d' % sph.Simulation.getCurrent().getFluidModel(0).numActiveParticles())
+except Exception as e:
+    print('peer active particles unknown (%s)' % e)
 b.cleanup()" ) > "$work/peer.log" 2>&1
-    grep -E "Number of (fluid|boundary) particles|peer wall|peer loop" "$work/peer.log" || true
+    grep -E "Number of (fluid|boundary) particles|peer wall|peer loop|peer active" "$work/peer.log" || true
 fi
 
 if [ "${OURS:-1}" = 1 ]; then
