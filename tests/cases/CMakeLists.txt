@@ -189,6 +189,11 @@ spindrift_script_test(bubbleColumn 300 sphSample sphSolve sphRender sphToVTK)
 # About 90 s.
 spindrift_script_test(fountain 400 sphSample sphSolve sphSurface sphFoam sphRender sphToVTK)
 
+# The shipWake tutorial (issue 18) by its own Allrun in a temporary copy, its basin cut to
+# 1.6 m, to 1 s: the hull's particles follow its motion, no fluid inside it, a bow wave
+# above the water beside it, whitewater along its track. About 50 s.
+spindrift_script_test(shipWake 300 sphSample sphSolve sphSurface sphFoam sphRender sphToVTK)
+
 # Laplace's pressure jump of a resting drop of 10 spacings' radius under the pairwise
 # surface tension (issue 17), held for 0.45 s. About 80 s.
 spindrift_script_test(laplacePressure 600 sphSample sphSolve)
