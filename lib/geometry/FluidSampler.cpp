@@ -1,5 +1,6 @@
 #include "geometry/FluidSampler.h"
 
+#include "core/FormatNumber.h"
 #include "core/Parallel.h"
 #include "geometry/PointGrid.h"
 
@@ -52,12 +53,6 @@ bool picked(const FluidRegion& r, const Vec3d& p) {
 
 bool contains(const FluidRegion& r, const Vec3d& p) {
     return r.shape->inside(p) && (!r.ocean || r.ocean->underwater(p)) && picked(r, p);
-}
-
-std::string str(const Vec3d& p) {
-    std::ostringstream s;
-    s << '(' << p.x() << ' ' << p.y() << ' ' << p.z() << ')';
-    return s.str();
 }
 
 }  // namespace
@@ -120,7 +115,8 @@ std::vector<Vec3d> regionPoints(const std::vector<FluidRegion>& regions,
                         conflict[static_cast<std::size_t>(layer)].empty()) {
                         conflict[static_cast<std::size_t>(layer)] =
                             "overlaps " + regions[q].key + " (phase '" + regions[q].phaseName +
-                            "') with phase '" + region.phaseName + "', e.g. at " + str(p) +
+                            "') with phase '" + region.phaseName + "', e.g. at " +
+                            formatVector("%g", p) +
                             "; regions of different phases must not overlap";
                     }
                     return;  // same phase: the earlier region has the point

@@ -20,12 +20,6 @@ bool positiveFinite(double v) {
     return v > 0 && std::isfinite(v);
 }
 
-std::string str(const Vec3d& v) {
-    std::ostringstream s;
-    s << '(' << v.x() << ' ' << v.y() << ' ' << v.z() << ')';
-    return s.str();
-}
-
 std::function<Vec3d(const Vec3d&)> readVelocityField(const Dictionary& d) {
     enum class Type { solidBodyRotation, linear };
     const Type type = d.getChoice<Type>(
@@ -55,9 +49,9 @@ std::shared_ptr<const OceanWaves> readOcean(const Dictionary& d,
     gravity.cwiseAbs().maxCoeff(&up);
     if (!(gravity.norm() > 0) ||
         gravity.cwiseAbs().sum() - std::abs(gravity[up]) > 1e-9 * gravity.norm()) {
-        throw Error::at(
-            d.location(), d.scope(),
-            "an ocean needs gravity along a coordinate axis (constant/g), found " + str(gravity));
+        throw Error::at(d.location(), d.scope(),
+                        "an ocean needs gravity along a coordinate axis (constant/g), found " +
+                            formatVector("%g", gravity));
     }
     s.upAxis = up;
     s.upSign = gravity[up] < 0 ? 1.0 : -1.0;
@@ -87,8 +81,9 @@ std::shared_ptr<const OceanWaves> readOcean(const Dictionary& d,
     const Vec3d wind = d.getOrDefault<Vec3d>("windDirection", Vec3d::Unit(h1));
     s.windDirection = Eigen::Vector2d(wind[h1], wind[h2]);
     if (!(s.windDirection.norm() > 0)) {
-        throw Error::at(d.location("windDirection"), d.scopedKey("windDirection"),
-                        "expected a direction with a horizontal component, found " + str(wind));
+        throw Error::at(
+            d.location("windDirection"), d.scopedKey("windDirection"),
+            "expected a direction with a horizontal component, found " + formatVector("%g", wind));
     }
     s.seed = static_cast<std::uint64_t>(d.getOrDefault<long>("seed", 1));
     switch (s.spectrum) {
@@ -148,8 +143,9 @@ SampleScene::SampleScene(const Dictionary& d,
     domain_ = BoundingBox(dom.get<Vec3d>("min"), dom.get<Vec3d>("max"));
     if (!(domain_.hi.array() > domain_.lo.array()).all()) {
         throw Error::at(dom.location("max"), dom.scopedKey("max"),
-                        "expected every component above min's, found " + str(domain_.hi) +
-                            " and min " + str(domain_.lo));
+                        "expected every component above min's, found " +
+                            formatVector("%g", domain_.hi) + " and min " +
+                            formatVector("%g", domain_.lo));
     }
     // Without a shared origin each region is anchored at its own box (SampleScene.h).
     sharedLattice_ = d.found("latticeOrigin");
@@ -270,9 +266,11 @@ SampleScene::SampleScene(const Dictionary& d,
             throw Error::at(r.location(), region.key,
                             "the region " +
                                 (b.empty() ? std::string("is empty")
-                                           : "spans " + str(b.lo) + " to " + str(b.hi)) +
-                                ", which is not inside the domain " + str(domain_.lo) + " to " +
-                                str(domain_.hi));
+                                           : "spans " + formatVector("%g", b.lo) + " to " +
+                                                 formatVector("%g", b.hi)) +
+                                ", which is not inside the domain " +
+                                formatVector("%g", domain_.lo) + " to " +
+                                formatVector("%g", domain_.hi));
         }
         regions_.push_back(std::move(region));
     }
@@ -368,9 +366,9 @@ SampleResult SampleScene::sample(Log& log) const {
             sb.motionDict = b.motionDict;
             sb.particles = sampleBoundary(*b.shape, o);
             if (sb.particles.size() == 0) {
-                throw Error("boundaries/" + b.name +
-                            ": no boundary particle lies inside the domain " + str(domain_.lo) +
-                            " to " + str(domain_.hi));
+                throw Error(
+                    "boundaries/" + b.name + ": no boundary particle lies inside the domain " +
+                    formatVector("%g", domain_.lo) + " to " + formatVector("%g", domain_.hi));
             }
             allBoundary.insert(allBoundary.end(), sb.particles.positions.begin(),
                                sb.particles.positions.end());

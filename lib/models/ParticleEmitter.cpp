@@ -130,11 +130,10 @@ void ParticleEmitter::skipUntil(double t) {
 }
 
 std::string ParticleEmitter::describe() const {
-    std::string s = name_ + ": " + opening_->describe() + " at (" +
-                    formatNumber("%g", centre_.x()) + " " + formatNumber("%g", centre_.y()) + " " +
-                    formatNumber("%g", centre_.z()) + "), " + std::to_string(columns_.size()) +
-                    " columns, " + formatNumber("%g", speed_) + " m/s, " +
-                    formatNumber("%.4g", rate_) + " particles/s (" +
+    std::string s = name_ + ": " + opening_->describe() + " at " + formatVector("%g", centre_) +
+                    ", " + std::to_string(columns_.size()) + " columns, " +
+                    formatNumber("%g", speed_) + " m/s, " + formatNumber("%.4g", rate_) +
+                    " particles/s (" +
                     formatNumber("%.4g", rate_ * spacing_ * spacing_ * spacing_) + " m^3/s) from " +
                     formatNumber("%g", start_) + " s";
     if (std::isfinite(end_)) {

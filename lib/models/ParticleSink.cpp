@@ -10,10 +10,6 @@ namespace spindrift::models {
 
 namespace {
 
-std::string vec(const Vec3d& v) {
-    return formatNumber("(%g ", v.x()) + formatNumber("%g ", v.y()) + formatNumber("%g)", v.z());
-}
-
 class BoxSink final : public ParticleSink {
 public:
     explicit BoxSink(const Dictionary& d)
@@ -35,7 +31,9 @@ protected:
                       Z[i] >= lo.z() && Z[i] <= hi.z();
         });
     }
-    std::string describeRegion() const override { return "box " + vec(min_) + " " + vec(max_); }
+    std::string describeRegion() const override {
+        return "box " + formatVector("%g", min_) + " " + formatVector("%g", max_);
+    }
 
 private:
     Vec3d min_, max_;
@@ -62,7 +60,8 @@ protected:
         });
     }
     std::string describeRegion() const override {
-        return "sphere at " + vec(centre_) + " of radius " + formatNumber("%g", radius_) + " m";
+        return "sphere at " + formatVector("%g", centre_) + " of radius " +
+               formatNumber("%g", radius_) + " m";
     }
 
 private:

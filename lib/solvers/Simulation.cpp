@@ -493,6 +493,8 @@ int Simulation::run() {
         const double dt = chooseDeltaT();
         s.setStep(control_.index());
         stepChange_ = {};
+        // The emitters' clock (advance() may snap the time to a write time by a rounding,
+        // which their rounding to whole particles absorbs).
         stepEnd_ = control_.value() + dt;
         auto solveTimer = log_.timer("solve");
         const PressureStats ps = solver_->step(s, static_cast<Real>(dt));

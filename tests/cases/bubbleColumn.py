@@ -10,14 +10,13 @@ none once they are gone.
 usage: bubbleColumn.py <bin dir> <source dir>
 """
 import os
-import re
 import shutil
-import subprocess
 import sys
 import tempfile
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from caseFiles import copy_tutorial, set_entry, field_values, read_png  # noqa: E402
+from caseFiles import (copy_tutorial, set_entry, field_values, read_png, run_allrun,  # noqa: E402
+                       time_folders)
 from checklist import Checklist  # noqa: E402
 
 BIN, SOURCE = os.path.abspath(sys.argv[1]), os.path.abspath(sys.argv[2])
@@ -41,15 +40,10 @@ def main():
         set_entry(os.path.join(case, "system", "controlDict"), "endTime", "%g" % END_TIME)
         set_entry(os.path.join(case, "system", "controlDict"), "writeInterval", "0.08")
         set_entry(os.path.join(case, "system", "renderDict"), "resolution", "(360 360)")
-        # One thread each: ctest runs tests side by side.
-        env = dict(os.environ, PATH=BIN + os.pathsep + os.environ.get("PATH", ""),
-                   SPINDRIFT_DIR=SOURCE, OMP_NUM_THREADS="1")
-        p = subprocess.run(["bash", "Allrun"], cwd=case, env=env, capture_output=True,
-                           text=True)
-        if not check(p.returncode == 0, "Allrun runs sphSample, sphSolve, sphRender, sphToVTK",
-                     p.stdout[-2000:] + p.stderr[-2000:]):
+        ok, detail = run_allrun(case, BIN, SOURCE)
+        if not check(ok, "Allrun runs sphSample, sphSolve, sphRender, sphToVTK", detail):
             return check.summary()
-        times = sorted((t for t in os.listdir(case) if re.match(r"^[0-9.]+$", t)), key=float)
+        times = time_folders(case)
         frames = os.path.join(case, "postProcessing", "sphRender", "side")
         series = open(os.path.join(case, "VTK", "fluid.pvd")).read()
         check(len(times) == 14 and all(os.path.isfile(os.path.join(frames, "side_%s.png" % t))

@@ -6,6 +6,7 @@ import os
 import re
 import shutil
 import struct
+import subprocess
 import sys
 import zlib
 
@@ -25,6 +26,27 @@ def copy_tutorial(source, name, dest):
             return [n for n in names if n in ("boundary", "particleProperties")]
         return []
     shutil.copytree(root, dest, ignore=written)
+
+
+def run_allrun(case, bin_dir, source):
+    """A tutorial copy's own Allrun, as a user's copy runs it: the applications from
+    `bin_dir`, the tree's RunFunctions through SPINDRIFT_DIR, one thread each (ctest runs
+    tests side by side). Returns (ok, detail): the script's output tail, and when it failed
+    every log's tail too."""
+    env = dict(os.environ, PATH=bin_dir + os.pathsep + os.environ.get("PATH", ""),
+               SPINDRIFT_DIR=source, OMP_NUM_THREADS="1")
+    p = subprocess.run(["bash", "Allrun"], cwd=case, env=env, capture_output=True, text=True)
+    detail = p.stdout[-2000:] + p.stderr[-2000:]
+    if p.returncode != 0:
+        for log in sorted(f for f in os.listdir(case) if f.startswith("log.")):
+            with open(os.path.join(case, log)) as f:
+                detail += "\n== %s ==\n%s" % (log, f.read()[-2000:])
+    return p.returncode == 0, detail
+
+
+def time_folders(case):
+    """The names of the case's time folders, in time order."""
+    return sorted((t for t in os.listdir(case) if re.fullmatch(r"[0-9.e+-]+", t)), key=float)
 
 
 def read_field(path):

@@ -15,7 +15,6 @@ particle count that changes from one time to the next.
 
 usage: fountain.py <bin dir> <source dir>
 """
-import math
 import os
 import re
 import shutil
@@ -24,7 +23,8 @@ import sys
 import tempfile
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from caseFiles import copy_tutorial, set_entry, field_values  # noqa: E402
+from caseFiles import (copy_tutorial, set_entry, field_values, run_allrun,  # noqa: E402
+                       time_folders)
 from checklist import Checklist  # noqa: E402
 
 BIN, SOURCE = os.path.abspath(sys.argv[1]), os.path.abspath(sys.argv[2])
@@ -46,10 +46,6 @@ def env():
 def run(case, *args):
     return subprocess.run([os.path.join(BIN, args[0])] + list(args[1:]), cwd=case, env=env(),
                           capture_output=True, text=True)
-
-
-def times(case):
-    return sorted((t for t in os.listdir(case) if re.fullmatch(r"[0-9.e+-]+", t)), key=float)
 
 
 def dictionary_numbers(path):
@@ -87,13 +83,10 @@ def check_tutorial(work):
     set_entry(os.path.join(case, "system", "controlDict"), "endTime", "2")
     set_entry(os.path.join(case, "system", "controlDict"), "writeInterval", "0.2")
     set_entry(os.path.join(case, "system", "renderDict"), "resolution", "(160 90)")
-    p = subprocess.run(["bash", "Allrun"], cwd=case, env=env(), capture_output=True, text=True)
-    if not check(p.returncode == 0, "Allrun: sample, solve, surface, foam, render, VTK",
-                 p.stdout[-2000:] + p.stderr[-2000:]):
-        for log in sorted(f for f in os.listdir(case) if f.startswith("log.")):
-            print("==", log, "==\n", open(os.path.join(case, log)).read()[-2000:])
+    ok, detail = run_allrun(case, BIN, SOURCE)
+    if not check(ok, "Allrun: sample, solve, surface, foam, render, VTK", detail):
         return
-    written = times(case)
+    written = time_folders(case)
     check(len(written) == 11, "times 0 to 2 every 0.2 s", str(written))
 
     # Emitted count: R t within half a particle (the k-th particle leaves at (k + 1/2) / R),
@@ -116,6 +109,8 @@ def check_tutorial(work):
         ids[t] = [int(v) for v in field_values(os.path.join(case, t, "fluid", "id"))]
     last = written[-1]
     final = counts[last]
+    # R t = 3900 due by 2 s, at most 2% blocked (above): above 3500 created; the overflow
+    # takes what the jet adds once the level reaches its sill (measured 2780 removed).
     check(final["created"] > 3500 and final["removed"] > 2500,
           "by 2 s the nozzle made %d particles and the sinks took %d"
           % (final["created"], final["removed"]))
@@ -136,6 +131,8 @@ def check_tutorial(work):
     fresh = all(min(set(ids[b]) - set(ids[a]), default=nexts.get(a, n0)) >= nexts.get(a, n0)
                 and max(ids[b]) < nexts[b] for a, b in zip(written, written[1:]))
     check(unique and fresh, "ids unique at every time; each new id above every earlier one")
+    # The count grows until the overflow balances the jet, so most times differ (measured:
+    # all 11 counts distinct); five distinct ones is the least a changing count shows.
     check(len(set(len(ids[t]) for t in written)) >= 5,
           "the count changes between times: %s" % [len(ids[t]) for t in written])
 

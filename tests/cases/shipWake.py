@@ -13,12 +13,12 @@ usage: shipWake.py <bin dir> <source dir>
 import os
 import re
 import shutil
-import subprocess
 import sys
 import tempfile
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from caseFiles import copy_tutorial, set_entry, field_values  # noqa: E402
+from caseFiles import (copy_tutorial, set_entry, field_values, run_allrun,  # noqa: E402
+                       time_folders)
 from checklist import Checklist  # noqa: E402
 
 BIN, SOURCE = os.path.abspath(sys.argv[1]), os.path.abspath(sys.argv[2])
@@ -56,15 +56,10 @@ def main():
         set_entry(os.path.join(case, "system", "controlDict"), "endTime", "%g" % END_TIME)
         set_entry(os.path.join(case, "system", "controlDict"), "writeInterval", "0.25")
         set_entry(os.path.join(case, "system", "renderDict"), "resolution", "(240 120)")
-        env = dict(os.environ, PATH=BIN + os.pathsep + os.environ.get("PATH", ""),
-                   SPINDRIFT_DIR=SOURCE, OMP_NUM_THREADS="1")
-        p = subprocess.run(["bash", "Allrun"], cwd=case, env=env, capture_output=True, text=True)
-        if not check(p.returncode == 0, "Allrun: sample, solve, surface, foam, render, VTK",
-                     p.stdout[-2000:] + p.stderr[-2000:]):
-            for log in sorted(f for f in os.listdir(case) if f.startswith("log.")):
-                print("==", log, "==\n", open(os.path.join(case, log)).read()[-2000:])
+        ok, detail = run_allrun(case, BIN, SOURCE)
+        if not check(ok, "Allrun: sample, solve, surface, foam, render, VTK", detail):
             return check.summary()
-        times = sorted((t for t in os.listdir(case) if re.fullmatch(r"[0-9.]+", t)), key=float)
+        times = time_folders(case)
         check(times == ["0", "0.25", "0.5", "0.75", "1"], "times 0 to 1 every 0.25 s", str(times))
         frames = os.listdir(os.path.join(case, "postProcessing", "sphRender", "side"))
         check(all("side_%s.png" % t in frames for t in times[1:]), "a frame for every time")
@@ -106,6 +101,7 @@ def main():
             # nowhere).
             white = field_values(os.path.join(case, t, "whitewater", "positions"))
             near = sum(1 for q in white if abs(q[2] - Z0) < 0.2 and q[0] < bow + 0.1)
+            # More than a handful, so that the share means something (measured 385-804).
             check(len(white) > 20 and near >= 0.9 * len(white),
                   "t = %s: %d whitewater particles, %.0f%% along the hull's track"
                   % (t, len(white), 100.0 * near / max(len(white), 1)))

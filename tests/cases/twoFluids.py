@@ -8,16 +8,14 @@ each phase keeps its volume; and that the frames show both phases in their own c
 
 usage: twoFluids.py <bin dir> <source dir>
 """
-import math
 import os
-import re
 import shutil
-import subprocess
 import sys
 import tempfile
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from caseFiles import copy_tutorial, set_entry, field_values, read_png  # noqa: E402
+from caseFiles import (copy_tutorial, set_entry, field_values, read_png, run_allrun,  # noqa: E402
+                       time_folders)
 from checklist import Checklist  # noqa: E402
 
 BIN, SOURCE = os.path.abspath(sys.argv[1]), os.path.abspath(sys.argv[2])
@@ -30,21 +28,6 @@ STILL = {0: 0.1, 1: 0.165}  # the still tops of the water and of the oil, m
 check = Checklist()
 
 
-def run_allrun(case):
-    """The tutorial's own script, the applications from BIN, as a user's copy runs it (one
-    thread each: ctest runs tests side by side)."""
-    env = dict(os.environ, PATH=BIN + os.pathsep + os.environ.get("PATH", ""),
-               SPINDRIFT_DIR=SOURCE, OMP_NUM_THREADS="1")
-    p = subprocess.run(["bash", "Allrun"], cwd=case, env=env, capture_output=True, text=True)
-    ok = check(p.returncode == 0, "Allrun runs sphSample, sphSolve, sphRender and sphToVTK",
-               p.stdout[-2000:] + p.stderr[-2000:])
-    if not ok:
-        for log in sorted(f for f in os.listdir(case) if f.startswith("log.")):
-            with open(os.path.join(case, log)) as f:
-                print("==", log, "==\n", f.read()[-2000:])
-    return ok
-
-
 def main():
     work = tempfile.mkdtemp(prefix="twoFluids.")
     case = os.path.join(work, "twoFluids")
@@ -54,9 +37,10 @@ def main():
         set_entry(os.path.join(case, "system", "controlDict"), "endTime", "%g" % END_TIME)
         set_entry(os.path.join(case, "system", "controlDict"), "writeInterval", "0.08")
         set_entry(os.path.join(case, "system", "renderDict"), "resolution", "(240 100)")
-        if not run_allrun(case):
+        ok, detail = run_allrun(case, BIN, SOURCE)
+        if not check(ok, "Allrun runs sphSample, sphSolve, sphRender and sphToVTK", detail):
             return check.summary()
-        times = sorted((t for t in os.listdir(case) if re.match(r"^[0-9.]+$", t)), key=float)
+        times = time_folders(case)
         frames = os.path.join(case, "postProcessing", "sphRender", "side")
         series = open(os.path.join(case, "VTK", "fluid.pvd")).read()
         check(len(times) == 21 and all(os.path.isfile(os.path.join(frames, "side_%s.png" % t))
