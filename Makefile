@@ -19,7 +19,7 @@ endif
 DEPS_BUILD   = build-essential cmake ninja-build pkg-config clang-format \
                libeigen3-dev libembree-dev libopenvdb-dev libopenvdb-tools libboost-iostreams-dev \
                libassimp-dev libfftw3-dev libsuitesparse-dev libopenblas0-openmp libtbb-dev \
-               libgtest-dev libpng-dev libopenexr-dev
+               libgtest-dev libpng-dev libopenexr-dev libbullet-dev
 DEPS_INTEROP = openfoam paraview python3-paraview python3-meshio xvfb xauth gnuplot-nox
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 

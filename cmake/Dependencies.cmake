@@ -35,6 +35,8 @@ pkg_check_modules(FFTW3 QUIET IMPORTED_TARGET fftw3 fftw3f)
 spindrift_require("FFTW 3 (libfftw3-dev)" FFTW3_FOUND)
 find_library(FFTW3_THREADS_LIBRARY fftw3_threads)
 spindrift_require("FFTW 3 threads (libfftw3-dev)" FFTW3_THREADS_LIBRARY)
+pkg_check_modules(BULLET QUIET IMPORTED_TARGET bullet)  # rigid-body contact (sphSolve)
+spindrift_require("Bullet (libbullet-dev)" BULLET_FOUND)
 pkg_check_modules(OPENEXR QUIET IMPORTED_TARGET OpenEXR)  # sphRender's `format exr`
 spindrift_require("OpenEXR 3 (libopenexr-dev)" OPENEXR_FOUND)
 

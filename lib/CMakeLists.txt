@@ -20,7 +20,8 @@ spindrift_module(geometry DEPS spindrift_core OpenVDB::openvdb assimp::assimp em
                  PkgConfig::FFTW3 ${FFTW3_THREADS_LIBRARY})
 spindrift_module(sph DEPS spindrift_core)
 spindrift_module(models DEPS spindrift_sph)
-spindrift_module(solvers DEPS spindrift_models SuiteSparse::SuiteSparse)
+spindrift_module(bodies DEPS spindrift_geometry PkgConfig::BULLET)
+spindrift_module(solvers DEPS spindrift_models spindrift_bodies SuiteSparse::SuiteSparse)
 spindrift_module(surface DEPS spindrift_geometry OpenVDB::openvdb)
 spindrift_module(whitewater DEPS spindrift_sph)
 spindrift_module(render DEPS spindrift_geometry embree OpenVDB::openvdb PNG::PNG

@@ -37,7 +37,8 @@ Motion Motion::fromDict(const Dictionary& d) {
                                          {"static", Type::none},
                                          {"constantVelocity", Type::constantVelocity},
                                          {"rotation", Type::rotation},
-                                         {"table", Type::table}});
+                                         {"table", Type::table},
+                                         {"rigidBody", Type::rigidBody}});
     if (m.type_ == Type::constantVelocity) {
         m.velocity_ = d.get<Vec3d>("velocity");
         m.origin_ = d.getOrDefault<Vec3d>("origin", Vec3d::Zero());
@@ -52,6 +53,20 @@ Motion Motion::fromDict(const Dictionary& d) {
         }
         m.omega_ = d.found("omega") ? d.get<double>("omega")
                                     : d.get<double>("rpm") * 2 * std::numbers::pi / 60;
+    } else if (m.type_ == Type::rigidBody) {
+        if (d.found("density") == d.found("mass")) {
+            throw Error::at(d.location(), d.scope(),
+                            std::string("expected one of density (kg/m^3) or mass (kg), found ") +
+                                (d.found("density") ? "both" : "neither"));
+        }
+        const auto positive = [](double v) { return v > 0 && std::isfinite(v); };
+        if (d.found("density")) {
+            m.density_ = d.getCheck<double>("density", positive, "a density > 0 (kg/m^3)");
+        } else {
+            m.mass_ = d.getCheck<double>("mass", positive, "a mass > 0 (kg)");
+        }
+        m.velocity_ = d.getOrDefault<Vec3d>("velocity", Vec3d::Zero());
+        m.angularVelocity_ = d.getOrDefault<Vec3d>("angularVelocity", Vec3d::Zero());
     } else if (m.type_ == Type::table) {
         ValueReader in(d.tokens("values"), d.location("values"), d.scopedKey("values"));
         in.expected = "a list of (t (x y z) (roll pitch yaw))";
@@ -92,6 +107,8 @@ const char* Motion::typeName() const {
             return "rotation";
         case Type::table:
             return "table";
+        case Type::rigidBody:
+            return "rigidBody";
     }
     return "none";
 }
@@ -100,6 +117,10 @@ RigidPose Motion::pose(double t) const {
     RigidPose p;
     switch (type_) {
         case Type::none:
+            break;
+        case Type::rigidBody:  // its start: the world frame, the start velocities
+            p.linearVelocity = velocity_;
+            p.angularVelocity = angularVelocity_;
             break;
         case Type::constantVelocity:
             p.position = origin_ + velocity_ * t;

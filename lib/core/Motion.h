@@ -38,13 +38,18 @@ struct RigidPose {
 /// | constantVelocity | velocity (m/s); origin (m, (0 0 0))  | position = origin + velocity t |
 /// | rotation         | origin; axis; omega (rad/s) or rpm   | about the axis through origin  |
 /// | table            | values ((t (x y z) (roll pitch yaw))) | linear, slerp; held outside    |
+/// | rigidBody        | density (kg/m^3) or mass (kg); velocity, angularVelocity (start) | moved by the fluid's forces, gravity and contact (sphSolve) |
+///
+/// A rigidBody's pose is not a function of time: sphSolve integrates it (its frame at the
+/// start is the world's, pose(t) is the start pose) and writes it to `<t>/rigidBodies`,
+/// where sphRender reads it.
 ///
 /// The solver moves the walls to pose(t) at the start of every step, and gives each wall
 /// particle the velocity of the body there, which the wall friction and the density
 /// prediction of splitting solvers see.
 class Motion {
 public:
-    enum class Type { none, constantVelocity, rotation, table };
+    enum class Type { none, constantVelocity, rotation, table, rigidBody };
 
     Motion() = default;
     /// Reads `dict` (errors name its entries); unknown keys are left to reportUnused().
@@ -53,6 +58,12 @@ public:
     Type type() const { return type_; }
     const char* typeName() const;
     bool moving() const { return type_ != Type::none; }
+    /// A body the simulation moves (rigidBody), whose pose() is only its start.
+    bool dynamic() const { return type_ == Type::rigidBody; }
+    /// rigidBody: the density (kg/m^3; 0 when the mass is given) or the mass (kg; 0 when
+    /// the density is given), and the start velocities.
+    double density() const { return density_; }
+    double mass() const { return mass_; }
     RigidPose pose(double t) const;
 
 private:
@@ -67,6 +78,9 @@ private:
     Vec3d velocity_ = Vec3d::Zero();
     Vec3d axis_ = Vec3d::UnitZ();
     double omega_ = 0;
+    Vec3d angularVelocity_ = Vec3d::Zero();  ///< rigidBody: at the start, rad/s
+    double density_ = 0;
+    double mass_ = 0;
     std::vector<Row> table_;
 };
 

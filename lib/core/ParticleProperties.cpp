@@ -16,10 +16,18 @@ ParticleProperties::ParticleProperties(const Dictionary& d) {
             if (m && m->found("type")) {
                 motions_.emplace(name, Motion::fromDict(*m));
             }
+            if (const Dictionary* solid = body ? body->findDict("solid") : nullptr) {
+                solids_.emplace(name, SolidProperties::read(*solid));
+            }
         }
     }
     // sphSample's record: the keys no application needs are fine.
     d.markUsed();
+}
+
+std::optional<SolidProperties> ParticleProperties::solid(const std::string& name) const {
+    const auto it = solids_.find(name);
+    return it == solids_.end() ? std::nullopt : std::optional<SolidProperties>(it->second);
 }
 
 Motion ParticleProperties::motion(const std::string& name) const {

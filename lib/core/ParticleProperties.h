@@ -2,8 +2,10 @@
 
 #include "core/Dictionary.h"
 #include "core/Motion.h"
+#include "core/SolidProperties.h"
 
 #include <map>
+#include <optional>
 #include <string>
 
 namespace spindrift {
@@ -17,7 +19,8 @@ namespace spindrift {
 /// ```
 /// particleSpacing 0.05;                 // m, > 0 (required)
 /// particleVolume  0.000125;             // m^3, > 0 (default spacing^3)
-/// boundaries { paddle { motion { type table; ... } } }
+/// boundaries { paddle { motion { type table; ... } } crate { motion { type rigidBody;
+///     density 500; } solid { volume 0.001; centreOfMass (..); inertia (..); } } }
 /// ```
 class ParticleProperties {
 public:
@@ -29,8 +32,12 @@ public:
     double volume() const { return volume_; }
     /// The motion of boundary `name` (static when it has none or is not listed).
     Motion motion(const std::string& name) const;
+    /// A rigid body's solid of unit density as sphSample integrated it from its shape
+    /// (`boundaries/<name>/solid`), when recorded.
+    std::optional<SolidProperties> solid(const std::string& name) const;
 
 private:
+    std::map<std::string, SolidProperties> solids_;
     std::map<std::string, Motion> motions_;  ///< the listed boundaries' with a motion type
     double spacing_;
     double volume_;

@@ -5,6 +5,7 @@
 #include "core/MemoryBudget.h"
 #include "geometry/MeshShape.h"
 #include "geometry/ShapeFactory.h"
+#include "geometry/ShapeSolid.h"
 #include "geometry/TransformedShape.h"
 
 #include <cmath>
@@ -389,6 +390,14 @@ SampleResult SampleScene::sample(Log& log) const {
                 sb.particles.normals[i] = toBody * sb.particles.normals[i];
             }
             const TransformedShape bodyShape(b.shape->clone(), toBody, -(toBody * pose.position));
+            if (b.motion.dynamic()) {
+                // Its mass and inertia for sphSolve, from the shape itself (the meshed
+                // surface rounds its edges off), on cells of an eighth of the spacing.
+                sb.solid = solidOfShape(bodyShape, s / 8);
+                log.info("boundaries/", b.name, ": rigid body of volume ", sb.solid->volume,
+                         " m^3, centre of mass (", sb.solid->centre.x(), " ",
+                         sb.solid->centre.y(), " ", sb.solid->centre.z(), ")");
+            }
             BoundingBox region;
             for (int c = 0; c < 8; ++c) {
                 const Vec3d corner((c & 1) ? o.clip.hi.x() : o.clip.lo.x(),
@@ -529,6 +538,9 @@ SampleResult SampleScene::sample(Log& log) const {
         e.set("layers", static_cast<long>(b.layers));
         e.set("frame", std::string(b.motion.moving() ? "body" : "world"));
         e.set("motion", b.motionDict);
+        if (b.solid) {
+            b.solid->write(e.subDictOrAdd("solid"));
+        }
     }
     return out;
 }

@@ -4,6 +4,7 @@
 #include "core/FluidProperties.h"
 #include "core/Log.h"
 #include "core/Motion.h"
+#include "core/SolidProperties.h"
 #include "core/Types.h"
 #include "geometry/BoundarySampler.h"
 #include "geometry/FluidSampler.h"
@@ -14,6 +15,7 @@
 
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -29,6 +31,8 @@ struct SampledBoundary {
     int layers = 1;
     SignedDistanceGrid distance;  ///< body frame, class level set
     TriangleMesh surface;         ///< its zero level, body frame
+    /// A rigid body's solid of unit density (body frame), for particleProperties.
+    std::optional<SolidProperties> solid;
 };
 
 /// One fluid region after sampling, for the log and particleProperties.

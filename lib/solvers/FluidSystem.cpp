@@ -223,7 +223,7 @@ void FluidSystem::placeBoundaries(double t) {
     }
     std::vector<RigidPose> poses(motions_.size());
     for (std::size_t k = 0; k < motions_.size(); ++k) {
-        poses[k] = motions_[k].pose(t);
+        poses[k] = k < bodyPoses_.size() && bodyPoses_[k] ? *bodyPoses_[k] : motions_[k].pose(t);
     }
     const auto& body = boundary_.label("body");
     const auto& xb = boundary_.vector("bodyPositions");
@@ -243,6 +243,83 @@ void FluidSystem::placeBoundaries(double t) {
         u.set(b, pose.velocityAt(world).cast<Real>());
     });
     search_.setBoundary(boundary_, false);
+}
+
+void FluidSystem::setBodyPose(std::size_t body, const RigidPose& pose) {
+    if (body >= motions_.size() || !motions_[body].dynamic()) {
+        throw Error("FluidSystem::setBodyPose: body " + std::to_string(body) +
+                    " is not a dynamic body");
+    }
+    bodyPoses_.resize(motions_.size());
+    bodyPoses_[body] = pose;
+}
+
+std::vector<FluidSystem::BodyLoad> FluidSystem::bodyLoads(const std::vector<Vec3d>& centres) const {
+    std::vector<BodyLoad> loads(motions_.size());
+    bool any = false;
+    for (const Motion& m : motions_) {
+        any = any || m.dynamic();
+    }
+    if (any && !boundary_.empty() && size() > 0) {
+        std::visit([&](const auto& k) { bodyLoads(k, centres, loads); }, kernel_);
+    }
+    return loads;
+}
+
+template <class K>
+void FluidSystem::bodyLoads(const K& k,
+                            const std::vector<Vec3d>& centres,
+                            std::vector<BodyLoad>& out) const {
+    const PairView pv = pairs();
+    const Real m = mass();
+    const Real eps = Real(0.01) * k.h() * k.h();
+    const Real nuWall = settings_.viscosity ? kViscosityFactor * Real(settings_.boundaryNu) : 0;
+    const auto& p = fluid_.scalar("p");
+    const auto& rho = fluid_.scalar("rho");
+    const Index* body = boundary_.label("body").data();
+    const std::size_t bodies = motions_.size();
+    std::vector<unsigned char> dynamic(bodies, 0);
+    for (std::size_t b = 0; b < bodies; ++b) {
+        dynamic[b] = motions_[b].dynamic();
+    }
+    // Fixed blocks of particles, each its own partial sums, added in block order.
+    constexpr std::int64_t kBlock = 2048;
+    const std::int64_t n = size();
+    const std::int64_t blocks = (n + kBlock - 1) / kBlock;
+    std::vector<BodyLoad> partial(static_cast<std::size_t>(blocks) * bodies);
+    parallelFor(0, blocks, [&](std::int64_t blk) {
+        BodyLoad* mine = partial.data() + blk * static_cast<std::int64_t>(bodies);
+        for (std::int64_t i = blk * kBlock; i < std::min(n, (blk + 1) * kBlock); ++i) {
+            const Real qi = p[i] / (rho[i] * rho[i]);
+            pv.forWalls(i, [&](const NeighbourPair& ib) {
+                const auto kb = static_cast<std::size_t>(body[ib.j]);
+                if (!dynamic[kb]) {
+                    return;
+                }
+                const Real viscous = ((pv.UX[i] - pv.BUX[ib.j]) * ib.dx +
+                                      (pv.UY[i] - pv.BUY[ib.j]) * ib.dy +
+                                      (pv.UZ[i] - pv.BUZ[ib.j]) * ib.dz) /
+                                     (ib.r2 + eps);
+                Real c = nuWall * pv.volume[ib.j] * viscous;
+                if (pv.coupled) {
+                    c -= 2 * qi * pv.psi[ib.j];
+                }
+                // The force on the fluid particle is m c gradFactor x_ib; the wall takes
+                // the opposite.
+                const double f = -double(m) * double(c) * double(k.gradFactor(ib.r()));
+                const Vec3d force(f * ib.dx, f * ib.dy, f * ib.dz);
+                const Vec3d xb(pv.BX[ib.j], pv.BY[ib.j], pv.BZ[ib.j]);
+                mine[kb].force += force;
+                mine[kb].torque += (xb - centres[kb]).cross(force);
+            });
+        }
+    });
+    for (std::int64_t blk = 0; blk < blocks; ++blk) {
+        for (std::size_t b = 0; b < bodies; ++b) {
+            out[b].force += partial[blk * static_cast<std::int64_t>(bodies) + b].force;
+            out[b].torque += partial[blk * static_cast<std::int64_t>(bodies) + b].torque;
+        }
+    }
 }
 
 template <class K>

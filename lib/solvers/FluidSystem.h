@@ -14,6 +14,7 @@
 #include <functional>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -254,6 +255,24 @@ public:
     /// when no wall moves.
     void placeBoundaries(double t);
     bool hasMovingBoundaries() const { return moving_; }
+    /// Each wall body's motion, by the boundary label `body`.
+    const std::vector<Motion>& bodyMotions() const { return motions_; }
+    /// Dynamic bodies (motion rigidBody): their pose from now on, which placeBoundaries()
+    /// uses instead of the motion's (the rigid-body integrator sets it each step).
+    void setBodyPose(std::size_t body, const RigidPose& pose);
+
+    /// What the fluid does to a wall body: force (N) and torque about a point (N m).
+    struct BodyLoad {
+        Vec3d force = Vec3d::Zero();
+        Vec3d torque = Vec3d::Zero();
+    };
+    /// The loads on the dynamic bodies (Akinci et al. 2012, eq. 14), the reactions of what
+    /// their wall particles do to the fluid: the mirrored pressure m 2 (p_i / rho_i^2) psi_b
+    /// grad W_ib and the wall friction, from the fluid's `p` and `rho` over the current
+    /// lists; torques about `centres[body]`. One entry per body (zero for the others),
+    /// summed in blocks of a fixed size in a fixed order, so the same for every thread
+    /// count.
+    std::vector<BodyLoad> bodyLoads(const std::vector<Vec3d>& centres) const;
 
     /// rho_i = m sum_j W_ij (j = i included) + sum_b psi_b W_ib (Akinci et al. 2012,
     /// eq. 4), into `rho`. Needs current lists.
@@ -344,6 +363,9 @@ private:
                        const std::vector<Real>* p,
                        sph::VectorField& a) const;
     void addModelAccelerations(const std::vector<Real>& rho, sph::VectorField& a) const;
+    template <class K>
+    void bodyLoads(const K& k, const std::vector<Vec3d>& centres, std::vector<BodyLoad>& out) const;
+    std::vector<std::optional<RigidPose>> bodyPoses_;  ///< dynamic bodies' poses, by body
     template <class K>
     void pressure(const K& k,
                   const std::vector<Real>& p,

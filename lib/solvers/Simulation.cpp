@@ -290,6 +290,17 @@ void Simulation::readCase(const models::FluidModelRegistry* models) {
     for (auto& m : fluidModels) {
         system_->addModel(std::move(m));
     }
+    {
+        std::vector<std::optional<SolidProperties>> solids;
+        for (const std::string& name : bodyNames_) {
+            solids.push_back(particles.solid(name));
+        }
+        rigid_ = std::make_unique<RigidBodies>(case_.path("constant/boundary"), bodyNames_,
+                                               system_->bodyMotions(), solids, g, 0.1 * spacing);
+        if (!rigid_->empty()) {
+            rigid_->restore(case_.path(startName_), *system_);
+        }
+    }
     if (!sources_.empty()) {
         system_->setParticleChangeHook([this](FluidSystem& s) {
             auto timer = log_.timer("sources");
@@ -390,6 +401,9 @@ void Simulation::logSetup() {
     for (const std::string& line : sources_.describe()) {
         log_.info("Source   : ", line);
     }
+    for (const std::string& line : rigid_->describe()) {
+        log_.info("Body     : ", line);
+    }
     log_.info("Gravity  : (", s.gravity().x(), " ", s.gravity().y(), " ", s.gravity().z(),
               ") m/s^2");
     log_.info("End      : ", control_.settings().endTime, " s; blow-up speed limit ", speedLimit_,
@@ -452,6 +466,9 @@ void Simulation::writeTime(const std::string& name) {
     time.set("deltaT", proposedDeltaT_);
     time.set("iterations", timeStep_.lastIterations());
     time.write(dir.setPath("uniform") / "time");
+    if (!rigid_->empty()) {
+        rigid_->write(dir.setPath("uniform") / "rigidBodies");
+    }
     if (sources_.worthWriting()) {
         sources_.write(dir.setPath("uniform") / "particles");
     }
@@ -510,6 +527,10 @@ int Simulation::run() {
                       control_.timeName(control_.value() + dt), " and ending");
         }
         control_.advance(dt);
+        if (!rigid_->empty()) {
+            auto bodiesTimer = log_.timer("rigidBodies");
+            rigid_->step(s, dt);
+        }
         s.placeBoundaries(control_.value());
 
         const Real maxSpeed = s.maxSpeed();

@@ -6,6 +6,7 @@
 #include "core/Log.h"
 #include "solvers/FluidSystem.h"
 #include "solvers/ParticleSources.h"
+#include "solvers/RigidBodies.h"
 #include "solvers/PressureSolver.h"
 #include "solvers/RunControl.h"
 #include "solvers/SolverInfo.h"
@@ -96,6 +97,7 @@ private:
     FluidProperties fluidProperties_;
     std::unique_ptr<FluidSystem> system_;
     ParticleSources sources_;
+    std::unique_ptr<RigidBodies> rigid_;
     ParticleSources::Change stepChange_;  ///< what the sources did in this step
     double stepEnd_ = 0;                  ///< s, the time the step in progress ends at
     std::unique_ptr<PressureSolver> solver_;

@@ -1,0 +1,193 @@
+#include "bodies/RigidBodyWorld.h"
+
+#include "core/Error.h"
+
+#include <Eigen/Eigenvalues>
+
+#include <btBulletDynamicsCommon.h>
+
+namespace spindrift::bodies {
+
+namespace {
+
+btVector3 bt(const Vec3d& v) {
+    return {btScalar(v.x()), btScalar(v.y()), btScalar(v.z())};
+}
+
+Vec3d eigen(const btVector3& v) {
+    return {double(v.x()), double(v.y()), double(v.z())};
+}
+
+btMatrix3x3 btBasis(const Eigen::Matrix3d& m) {
+    return {btScalar(m(0, 0)), btScalar(m(0, 1)), btScalar(m(0, 2)),
+            btScalar(m(1, 0)), btScalar(m(1, 1)), btScalar(m(1, 2)),
+            btScalar(m(2, 0)), btScalar(m(2, 1)), btScalar(m(2, 2))};
+}
+
+Eigen::Matrix3d eigen(const btMatrix3x3& m) {
+    Eigen::Matrix3d out;
+    for (int r = 0; r < 3; ++r) {
+        for (int c = 0; c < 3; ++c) {
+            out(r, c) = double(m[r][c]);
+        }
+    }
+    return out;
+}
+
+}  // namespace
+
+struct RigidBodyWorld::Impl {
+    btDefaultCollisionConfiguration configuration;
+    btCollisionDispatcher dispatcher{&configuration};
+    btDbvtBroadphase broadphase;
+    btSequentialImpulseConstraintSolver solver;
+    btDiscreteDynamicsWorld world{&dispatcher, &broadphase, &solver, &configuration};
+    double margin = 0;
+
+    struct Body {
+        std::unique_ptr<btConvexHullShape> shape;
+        std::unique_ptr<btDefaultMotionState> motion;
+        std::unique_ptr<btRigidBody> body;
+        Eigen::Matrix3d principal;  ///< the principal axes at the start (columns, world)
+        Vec3d startCentre;
+        double mass;
+    };
+    struct Static {
+        std::unique_ptr<btTriangleMesh> mesh;
+        std::unique_ptr<btBvhTriangleMeshShape> shape;
+        std::unique_ptr<btCollisionObject> object;
+    };
+    std::vector<Body> bodies;
+    std::vector<Static> statics;
+};
+
+RigidBodyWorld::RigidBodyWorld(const Vec3d& gravity, double margin)
+    : impl_(std::make_unique<Impl>()) {
+    impl_->world.setGravity(bt(gravity));
+    impl_->margin = margin;
+}
+
+RigidBodyWorld::~RigidBodyWorld() {
+    for (auto& b : impl_->bodies) {
+        impl_->world.removeRigidBody(b.body.get());
+    }
+    for (auto& s : impl_->statics) {
+        impl_->world.removeCollisionObject(s.object.get());
+    }
+}
+
+std::size_t RigidBodyWorld::addBody(double mass,
+                                    const SolidProperties& solid,
+                                    const std::vector<Vec3f>& hull) {
+    // Bullet wants the inertia diagonal in the body's own frame: the principal axes of the
+    // tensor, a right-handed basis.
+    const Eigen::Matrix3d inertia = solid.inertia * (mass / solid.volume);
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> principal(inertia);
+    Eigen::Matrix3d axes = principal.eigenvectors();
+    if (axes.determinant() < 0) {
+        axes.col(2) = -axes.col(2);
+    }
+    Impl::Body b;
+    b.principal = axes;
+    b.startCentre = solid.centre;
+    b.mass = mass;
+    b.shape = std::make_unique<btConvexHullShape>();
+    for (const Vec3f& v : hull) {
+        // In the body frame: about the centre, along the principal axes.
+        b.shape->addPoint(bt(Vec3d(axes.transpose() * (v.cast<double>() - solid.centre))), false);
+    }
+    b.shape->recalcLocalAabb();
+    b.shape->setMargin(btScalar(impl_->margin));
+    btTransform start;
+    start.setBasis(btBasis(axes));
+    start.setOrigin(bt(solid.centre));
+    b.motion = std::make_unique<btDefaultMotionState>(start);
+    const btVector3 diagonal = bt(Vec3d(principal.eigenvalues()));
+    btRigidBody::btRigidBodyConstructionInfo info(btScalar(mass), b.motion.get(), b.shape.get(),
+                                                  diagonal);
+    info.m_friction = 0.5;
+    info.m_restitution = 0.1;
+    b.body = std::make_unique<btRigidBody>(info);
+    b.body->setActivationState(DISABLE_DEACTIVATION);  // the fluid keeps moving it
+    b.body->setDamping(0, 0);
+    impl_->world.addRigidBody(b.body.get());
+    impl_->bodies.push_back(std::move(b));
+    return impl_->bodies.size() - 1;
+}
+
+void RigidBodyWorld::addStatic(const std::vector<Vec3f>& vertices,
+                               const std::vector<std::array<int, 3>>& triangles) {
+    Impl::Static s;
+    s.mesh = std::make_unique<btTriangleMesh>();
+    for (const auto& t : triangles) {
+        s.mesh->addTriangle(bt(Vec3d(vertices[t[0]].cast<double>())),
+                            bt(Vec3d(vertices[t[1]].cast<double>())),
+                            bt(Vec3d(vertices[t[2]].cast<double>())));
+    }
+    s.shape = std::make_unique<btBvhTriangleMeshShape>(s.mesh.get(), true);
+    s.shape->setMargin(btScalar(impl_->margin));
+    s.object = std::make_unique<btCollisionObject>();
+    s.object->setCollisionShape(s.shape.get());
+    s.object->setFriction(0.5);
+    s.object->setRestitution(0.1);
+    impl_->world.addCollisionObject(s.object.get());
+    impl_->statics.push_back(std::move(s));
+}
+
+std::size_t RigidBodyWorld::size() const {
+    return impl_->bodies.size();
+}
+
+double RigidBodyWorld::mass(std::size_t body) const {
+    return impl_->bodies.at(body).mass;
+}
+
+BodyState RigidBodyWorld::state(std::size_t body) const {
+    const Impl::Body& b = impl_->bodies.at(body);
+    const btTransform& t = b.body->getCenterOfMassTransform();
+    BodyState s;
+    s.centre = eigen(t.getOrigin());
+    s.orientation = Eigen::Quaterniond(eigen(t.getBasis()) * b.principal.transpose()).normalized();
+    s.velocity = eigen(b.body->getLinearVelocity());
+    s.angularVelocity = eigen(b.body->getAngularVelocity());
+    return s;
+}
+
+void RigidBodyWorld::setState(std::size_t body, const BodyState& s) {
+    Impl::Body& b = impl_->bodies.at(body);
+    btTransform t;
+    t.setOrigin(bt(s.centre));
+    t.setBasis(btBasis(s.orientation.toRotationMatrix() * b.principal));
+    b.body->setCenterOfMassTransform(t);
+    b.motion->setWorldTransform(t);
+    b.body->setLinearVelocity(bt(s.velocity));
+    b.body->setAngularVelocity(bt(s.angularVelocity));
+}
+
+RigidPose RigidBodyWorld::pose(std::size_t body) const {
+    const Impl::Body& b = impl_->bodies.at(body);
+    const BodyState s = state(body);
+    RigidPose p;
+    p.orientation = s.orientation;
+    p.position = s.centre - (s.orientation * b.startCentre);
+    p.angularVelocity = s.angularVelocity;
+    // RigidPose's velocity is its material's at `position`.
+    p.linearVelocity = s.velocity + s.angularVelocity.cross(p.position - s.centre);
+    return p;
+}
+
+void RigidBodyWorld::applyLoad(std::size_t body, const Vec3d& force, const Vec3d& torque) {
+    Impl::Body& b = impl_->bodies.at(body);
+    b.body->applyCentralForce(bt(force));
+    b.body->applyTorque(bt(torque));
+}
+
+void RigidBodyWorld::step(double dt) {
+    if (!(dt > 0)) {
+        throw Error("RigidBodyWorld::step: dt must be > 0");
+    }
+    // One step of dt exactly (no fixed substeps): the fluid's step is the clock.
+    impl_->world.stepSimulation(btScalar(dt), 0);
+}
+
+}  // namespace spindrift::bodies
