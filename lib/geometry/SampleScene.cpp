@@ -365,7 +365,11 @@ SampleResult SampleScene::sample(Log& log) const {
             sb.layers = b.layers;
             sb.motion = b.motion;
             sb.motionDict = b.motionDict;
-            sb.particles = sampleBoundary(*b.shape, o);
+            // A rigid body's particles half a spacing inside its surface: the fluid keeps
+            // about a spacing from them, so the water it displaces is the body's own.
+            const std::unique_ptr<Shape> inset =
+                b.motion.dynamic() ? b.shape->offset(-0.5 * s) : nullptr;
+            sb.particles = sampleBoundary(inset ? *inset : *b.shape, o);
             if (sb.particles.size() == 0) {
                 throw Error(
                     "boundaries/" + b.name + ": no boundary particle lies inside the domain " +
@@ -395,8 +399,8 @@ SampleResult SampleScene::sample(Log& log) const {
                 // surface rounds its edges off), on cells of an eighth of the spacing.
                 sb.solid = solidOfShape(bodyShape, s / 8);
                 log.info("boundaries/", b.name, ": rigid body of volume ", sb.solid->volume,
-                         " m^3, centre of mass (", sb.solid->centre.x(), " ",
-                         sb.solid->centre.y(), " ", sb.solid->centre.z(), ")");
+                         " m^3, centre of mass (", sb.solid->centre.x(), " ", sb.solid->centre.y(),
+                         " ", sb.solid->centre.z(), ")");
             }
             BoundingBox region;
             for (int c = 0; c < 8; ++c) {
