@@ -5,6 +5,7 @@
 #include "core/Error.h"
 #include "core/FieldIO.h"
 #include "core/Parallel.h"
+#include "core/RigidBodyRecord.h"
 #include "core/Stopwatch.h"
 #include "geometry/PlyReader.h"
 #include "render/ColorLegend.h"
@@ -134,7 +135,7 @@ CaseRenderer::CaseRenderer(const Case& run, RenderSettings settings)
     }
 }
 
-std::vector<geometry::TriangleMesh> CaseRenderer::boundaryMeshes(double t) {
+std::vector<geometry::TriangleMesh> CaseRenderer::boundaryMeshes(const Instant& t) {
     if (boundary_.empty()) {
         const auto props = run_.findParticleProperties();
         for (const auto& f : boundaryFiles_) {
@@ -142,16 +143,31 @@ std::vector<geometry::TriangleMesh> CaseRenderer::boundaryMeshes(double t) {
             boundaryMotion_.push_back(props ? props->motion(f.stem().string()) : Motion());
         }
     }
+    // Dynamic bodies are where sphSolve wrote them; before its first write, at the start.
+    std::map<std::string, RigidBodyRecord> bodies;
+    const fs::path record = run_.timePath(t) / "uniform" / "rigidBodies";
+    if (std::any_of(boundaryMotion_.begin(), boundaryMotion_.end(),
+                    [](const Motion& m) { return m.dynamic(); }) &&
+        fs::is_regular_file(record)) {
+        bodies = RigidBodyRecord::read(record);
+    }
     std::vector<geometry::TriangleMesh> out = boundary_;
     for (std::size_t b = 0; b < out.size(); ++b) {
-        if (boundaryMotion_[b].moving()) {
-            // sphSample stores walls in the body frame: x_world = pose(t) x_body.
-            const RigidPose pose = boundaryMotion_[b].pose(t);
-            Eigen::Affine3d toWorld = Eigen::Affine3d::Identity();
-            toWorld.translate(pose.position);
-            toWorld.rotate(pose.orientation);
-            out[b].transform(toWorld);
+        if (!boundaryMotion_[b].moving()) {
+            continue;
         }
+        // sphSample stores walls in the body frame: x_world = pose(t) x_body.
+        RigidPose pose;
+        if (!boundaryMotion_[b].dynamic()) {
+            pose = boundaryMotion_[b].pose(t.value);
+        } else if (const auto it = bodies.find(boundaryFiles_[b].stem().string());
+                   it != bodies.end()) {
+            pose = it->second.pose();
+        }
+        Eigen::Affine3d toWorld = Eigen::Affine3d::Identity();
+        toWorld.translate(pose.position);
+        toWorld.rotate(pose.orientation);
+        out[b].transform(toWorld);
     }
     return out;
 }
@@ -364,7 +380,7 @@ CaseRenderer::Inputs CaseRenderer::readInputs(const Instant& t,
         }
     }
     if (anyDraws(views, Layer::boundary)) {
-        in.walls = boundaryMeshes(t.value);
+        in.walls = boundaryMeshes(t);
     }
     if (anyDraws(views, Layer::volume)) {
         in.volume = DensityVolume::read(run_.setPath(t, "surface"), settings_.volume.grid);

@@ -70,8 +70,9 @@ public:
     const std::vector<std::filesystem::path>& geometryFiles() const { return geometryFiles_; }
     /// The wall surfaces constant/boundary/<name>.ply the boundary layer draws.
     const std::vector<std::filesystem::path>& boundaryFiles() const { return boundaryFiles_; }
-    /// The walls at time `t` (s), world frame: each body-frame surface placed by its motion.
-    std::vector<geometry::TriangleMesh> boundaryMeshes(double t);
+    /// The walls at time `t`, world frame: each body-frame surface placed by its motion, a
+    /// dynamic body's by `<t>/uniform/rigidBodies`.
+    std::vector<geometry::TriangleMesh> boundaryMeshes(const Instant& t);
 
 private:
     struct Inputs;

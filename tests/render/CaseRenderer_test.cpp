@@ -4,6 +4,7 @@
 #include "core/Case.h"
 #include "core/Dictionary.h"
 #include "core/Error.h"
+#include "core/RigidBodyRecord.h"
 #include "render/DensityVolume.h"
 #include "render/Image.h"
 #include "render/RenderSettings.h"
@@ -55,8 +56,8 @@ TEST(CaseRenderer, WallsMoveWithTheirBodyMotion) {
 views { top { camera { position (0 0 5); lookAt (0 0 0); up (0 1 0); } draw (boundary); } }
 )"));
     ASSERT_EQ(renderer.boundaryFiles().size(), 2u);
-    const auto at0 = renderer.boundaryMeshes(0.0);
-    const auto at05 = renderer.boundaryMeshes(0.5);
+    const auto at0 = renderer.boundaryMeshes(Instant{0.0, "0"});
+    const auto at05 = renderer.boundaryMeshes(Instant{0.5, "0.5"});
     ASSERT_EQ(at05.size(), 2u);
     // Sorted by name: floor, then paddle. The floor stays; the paddle moves 2 m/s x 0.5 s.
     const auto floor = at05[0].boundingBox();
@@ -68,6 +69,38 @@ views { top { camera { position (0 0 5); lookAt (0 0 0); up (0 1 0); } draw (bou
     EXPECT_NEAR(p1.hi.x(), 2.0, 1e-6);
     EXPECT_NEAR(p1.lo.y(), 0.0, 1e-6);
     EXPECT_NEAR(p1.lo.z(), 0.0, 1e-6);
+}
+
+TEST(CaseRenderer, RigidBodiesSitWhereTheirRecordPutsThem) {
+    spindrift::test::TestDir dir;
+    const auto root = dir.path();
+    std::filesystem::create_directories(root / "constant/boundary");
+    test::box({0, 0, 0}, {1, 1, 1}).save(root / "constant/boundary/crate.ply");
+    writeText(root / "constant/particleProperties", R"(
+FoamFile { version 2.0; format ascii; class dictionary; object particleProperties; }
+particleSpacing 0.05;
+boundaries { crate { count 1; layers 1; frame body; motion { type rigidBody; density 500; } } }
+)");
+    // Turned a quarter about z and lifted: x = (3 0 1) + R x0 puts (1 0 0) at (3 1 1).
+    std::filesystem::create_directories(root / "0.5/uniform");
+    RigidBodyRecord turned;
+    turned.position = Vec3d(3, 0, 1);
+    turned.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(M_PI / 2, Vec3d::UnitZ()));
+    RigidBodyRecord::write(root / "0.5/uniform/rigidBodies", {{"crate", turned}});
+    const Case run(root);
+    CaseRenderer renderer(run, settingsFor(R"(
+views { top { camera { position (0 0 5); lookAt (0 0 0); up (0 1 0); } draw (boundary); } }
+)"));
+    // No record at 0 (sphSolve has not written one): the start frame.
+    const auto start = renderer.boundaryMeshes(Instant{0.0, "0"})[0].boundingBox();
+    EXPECT_NEAR(start.lo.x(), 0.0, 1e-6);
+    EXPECT_NEAR(start.hi.y(), 1.0, 1e-6);
+    const auto moved = renderer.boundaryMeshes(Instant{0.5, "0.5"})[0].boundingBox();
+    EXPECT_NEAR(moved.lo.x(), 2.0, 1e-6);  // the unit box turned: x in [3-1, 3]
+    EXPECT_NEAR(moved.hi.x(), 3.0, 1e-6);
+    EXPECT_NEAR(moved.lo.y(), 0.0, 1e-6);  // y in [0, 1]
+    EXPECT_NEAR(moved.hi.y(), 1.0, 1e-6);
+    EXPECT_NEAR(moved.lo.z(), 1.0, 1e-6);  // lifted by 1
 }
 
 TEST(CaseRenderer, ExrFramesDecodeWithTheRequestedSize) {
