@@ -254,29 +254,51 @@ void FluidSystem::setBodyPose(std::size_t body, const RigidPose& pose) {
     bodyPoses_[body] = pose;
 }
 
+bool FluidSystem::hasDynamicBodies() const {
+    return std::any_of(motions_.begin(), motions_.end(),
+                       [](const Motion& m) { return m.dynamic(); });
+}
+
 std::vector<FluidSystem::BodyLoad> FluidSystem::bodyLoads(const std::vector<Vec3d>& centres) const {
     std::vector<BodyLoad> loads(motions_.size());
-    bool any = false;
-    for (const Motion& m : motions_) {
-        any = any || m.dynamic();
+    if (hasDynamicBodies() && !boundary_.empty() && size() > 0) {
+        std::visit([&](const auto& k) { wallLoads<false>(k, loads); }, kernel_);
     }
-    if (any && !boundary_.empty() && size() > 0) {
-        std::visit([&](const auto& k) { bodyLoads(k, centres, loads); }, kernel_);
+    for (std::size_t b = 0; b < loads.size(); ++b) {
+        if (b < frictionLoads_.size()) {
+            loads[b].force += frictionLoads_[b].force;
+            loads[b].torque += frictionLoads_[b].torque;
+        }
+        // Summed as moments about the origin; about the centre: T_c = T_0 - c x F.
+        if (b < centres.size()) {
+            loads[b].torque -= centres[b].cross(loads[b].force);
+        }
     }
     return loads;
 }
 
-template <class K>
-void FluidSystem::bodyLoads(const K& k,
-                            const std::vector<Vec3d>& centres,
-                            std::vector<BodyLoad>& out) const {
+void FluidSystem::recordWallFriction() const {
+    frictionLoads_.assign(motions_.size(), BodyLoad{});
+    if (settings_.viscosity && hasDynamicBodies() && !boundary_.empty() && size() > 0) {
+        std::visit([&](const auto& k) { wallLoads<true>(k, frictionLoads_); }, kernel_);
+    }
+}
+
+template <bool Friction, class K>
+void FluidSystem::wallLoads(const K& k, std::vector<BodyLoad>& out) const {
     const PairView pv = pairs();
+    if (!Friction && !pv.coupled) {
+        return;
+    }
     const Real m = mass();
     const Real eps = Real(0.01) * k.h() * k.h();
     const Real nuWall = settings_.viscosity ? kViscosityFactor * Real(settings_.boundaryNu) : 0;
     const auto& p = fluid_.scalar("p");
     const auto& rho = fluid_.scalar("rho");
     const Index* body = boundary_.label("body").data();
+    // Multiphase: each phase's wall viscosity and wall pressure scale, as accelerations().
+    const bool multi = multiphase();
+    const Index* phase = multi ? fluid_.label("phase").data() : nullptr;
     const std::size_t bodies = motions_.size();
     std::vector<unsigned char> dynamic(bodies, 0);
     for (std::size_t b = 0; b < bodies; ++b) {
@@ -290,27 +312,35 @@ void FluidSystem::bodyLoads(const K& k,
     parallelFor(0, blocks, [&](std::int64_t blk) {
         BodyLoad* mine = partial.data() + blk * static_cast<std::int64_t>(bodies);
         for (std::int64_t i = blk * kBlock; i < std::min(n, (blk + 1) * kBlock); ++i) {
-            const Real qi = p[i] / (rho[i] * rho[i]);
+            Real nuI = nuWall, scale = 1;
+            if (multi) {
+                const auto pi = static_cast<std::size_t>(phase[i]);
+                nuI = wallViscosity_[pi];
+                scale = plainPhases_ ? densityRatio_[pi] : 1 / densityRatio_[pi];
+            }
+            const Real qi = Friction ? Real(0) : scale * p[i] / (rho[i] * rho[i]);
             pv.forWalls(i, [&](const NeighbourPair& ib) {
                 const auto kb = static_cast<std::size_t>(body[ib.j]);
                 if (!dynamic[kb]) {
                     return;
                 }
-                const Real viscous = ((pv.UX[i] - pv.BUX[ib.j]) * ib.dx +
-                                      (pv.UY[i] - pv.BUY[ib.j]) * ib.dy +
-                                      (pv.UZ[i] - pv.BUZ[ib.j]) * ib.dz) /
-                                     (ib.r2 + eps);
-                Real c = nuWall * pv.volume[ib.j] * viscous;
-                if (pv.coupled) {
-                    c -= 2 * qi * pv.psi[ib.j];
+                Real c;
+                if constexpr (Friction) {
+                    const Real viscous =
+                        ((pv.UX[i] - pv.BUX[ib.j]) * ib.dx + (pv.UY[i] - pv.BUY[ib.j]) * ib.dy +
+                         (pv.UZ[i] - pv.BUZ[ib.j]) * ib.dz) /
+                        (ib.r2 + eps);
+                    c = nuI * pv.volume[ib.j] * viscous;
+                } else {
+                    c = -2 * qi * pv.psi[ib.j];
                 }
-                // The force on the fluid particle is m c gradFactor x_ib; the wall takes
-                // the opposite.
+                // The acceleration of the fluid particle is c gradFactor x_ib; the wall
+                // takes the opposite force.
                 const double f = -double(m) * double(c) * double(k.gradFactor(ib.r()));
                 const Vec3d force(f * ib.dx, f * ib.dy, f * ib.dz);
                 const Vec3d xb(pv.BX[ib.j], pv.BY[ib.j], pv.BZ[ib.j]);
                 mine[kb].force += force;
-                mine[kb].torque += (xb - centres[kb]).cross(force);
+                mine[kb].torque += xb.cross(force);
             });
         }
     });
@@ -562,6 +592,7 @@ void FluidSystem::computeNonPressureAccelerations(const std::vector<Real>& rho,
         },
         kernel_);
     addModelAccelerations(rho, a);
+    recordWallFriction();
 }
 
 void FluidSystem::computeAccelerations(const std::vector<Real>& rho,
@@ -578,6 +609,7 @@ void FluidSystem::computeAccelerations(const std::vector<Real>& rho,
         },
         kernel_);
     addModelAccelerations(rho, a);
+    recordWallFriction();
 }
 
 void FluidSystem::addModelAccelerations(const std::vector<Real>& rho, sph::VectorField& a) const {

@@ -268,11 +268,13 @@ public:
     };
     /// The loads on the dynamic bodies (Akinci et al. 2012, eq. 14), the reactions of what
     /// their wall particles do to the fluid: the mirrored pressure m 2 (p_i / rho_i^2) psi_b
-    /// grad W_ib and the wall friction, from the fluid's `p` and `rho` over the current
-    /// lists; torques about `centres[body]`. One entry per body (zero for the others),
-    /// summed in blocks of a fixed size in a fixed order, so the same for every thread
-    /// count.
+    /// grad W_ib from the fluid's `p` and `rho` over the current lists, and the wall
+    /// friction as the step's accelerations applied it (recorded then, from the velocities
+    /// and lists they used: the step changes both); torques about `centres[body]`. One
+    /// entry per body (zero for the others), summed in blocks of a fixed size in a fixed
+    /// order, so the same for every thread count.
     std::vector<BodyLoad> bodyLoads(const std::vector<Vec3d>& centres) const;
+    bool hasDynamicBodies() const;
 
     /// rho_i = m sum_j W_ij (j = i included) + sum_b psi_b W_ib (Akinci et al. 2012,
     /// eq. 4), into `rho`. Needs current lists.
@@ -363,8 +365,13 @@ private:
                        const std::vector<Real>* p,
                        sph::VectorField& a) const;
     void addModelAccelerations(const std::vector<Real>& rho, sph::VectorField& a) const;
-    template <class K>
-    void bodyLoads(const K& k, const std::vector<Vec3d>& centres, std::vector<BodyLoad>& out) const;
+    /// Friction (true) or mirrored pressure (false) on the dynamic bodies, added to `out`,
+    /// torques about the origin.
+    template <bool Friction, class K>
+    void wallLoads(const K& k, std::vector<BodyLoad>& out) const;
+    /// After the accelerations: the friction they gave, for bodyLoads().
+    void recordWallFriction() const;
+    mutable std::vector<BodyLoad> frictionLoads_;
     std::vector<std::optional<RigidPose>> bodyPoses_;  ///< dynamic bodies' poses, by body
     template <class K>
     void pressure(const K& k,

@@ -1,20 +1,10 @@
 #include "solvers/RigidBodies.h"
 
 #include "bodies/BodySurface.h"
-#include "core/Dictionary.h"
-#include "core/Error.h"
 #include "core/FormatNumber.h"
+#include "core/RigidBodyRecord.h"
 
 namespace spindrift::solvers {
-
-namespace {
-
-std::string vec(const Vec3d& v) {
-    return formatNumber("(%.4g ", v.x()) + formatNumber("%.4g ", v.y()) +
-           formatNumber("%.4g)", v.z());
-}
-
-}  // namespace
 
 RigidBodies::RigidBodies(const std::filesystem::path& boundaryDir,
                          const std::vector<std::string>& names,
@@ -52,38 +42,33 @@ RigidBodies::RigidBodies(const std::filesystem::path& boundaryDir,
         b.boundary = k;
         b.world = world_->addBody(mass, solid, surface.vertices);
         b.volume = solid.volume;
+        b.state = world_->state(b.world);
         bodies_.push_back(b);
     }
 }
 
 void RigidBodies::restore(const std::filesystem::path& timeDir, FluidSystem& system) {
     const auto file = timeDir / "uniform" / "rigidBodies";
-    Dictionary saved;
+    std::map<std::string, RigidBodyRecord> saved;
     if (std::filesystem::is_regular_file(file)) {
-        saved = Dictionary::read(file);
+        saved = RigidBodyRecord::read(file);
     }
-    for (const Body& b : bodies_) {
+    for (Body& b : bodies_) {
         bodies::BodyState s = world_->state(b.world);
-        if (const Dictionary* d = saved.findDict(b.name)) {
-            s.centre = d->get<Vec3d>("centreOfMass");
-            const std::vector<double> q = d->get<std::vector<double>>("orientation");
-            if (q.size() != 4) {
-                throw Error::at(d->location("orientation"), d->scopedKey("orientation"),
-                                "expected a quaternion (w x y z), found " +
-                                    std::to_string(q.size()) + " numbers");
-            }
-            s.orientation = Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized();
-            s.velocity = d->get<Vec3d>("velocity");
-            s.angularVelocity = d->get<Vec3d>("angularVelocity");
+        if (const auto it = saved.find(b.name); it != saved.end()) {
+            s.centre = it->second.centreOfMass;
+            s.orientation = it->second.orientation;
+            s.velocity = it->second.velocity;
+            s.angularVelocity = it->second.angularVelocity;
         } else {
             const RigidPose start = motions_[b.boundary].pose(0);
             s.velocity = start.linearVelocity;
             s.angularVelocity = start.angularVelocity;
         }
         world_->setState(b.world, s);
+        b.state = s;
         system.setBodyPose(b.boundary, world_->pose(b.world));
     }
-    saved.markUsed();
 }
 
 void RigidBodies::step(FluidSystem& system, double dt) {
@@ -97,36 +82,41 @@ void RigidBodies::step(FluidSystem& system, double dt) {
         world_->applyLoad(b.world, b.load.force, b.load.torque);
     }
     world_->step(dt);
-    for (const Body& b : bodies_) {
+    for (Body& b : bodies_) {
+        // The state goes on from what a restart would read: Bullet's rotation matrix set
+        // again from the orientation written (a quaternion does not give the matrix it
+        // came from back to the bit), so a restarted run steps from the same bits.
+        b.state = world_->state(b.world);
+        world_->setState(b.world, b.state);
         system.setBodyPose(b.boundary, world_->pose(b.world));
     }
 }
 
 void RigidBodies::write(const std::filesystem::path& file) const {
-    Dictionary d;
+    std::map<std::string, RigidBodyRecord> out;
     for (const Body& b : bodies_) {
-        const bodies::BodyState s = world_->state(b.world);
-        Dictionary& one = d.subDictOrAdd(b.name);
-        one.set("mass", world_->mass(b.world));
-        one.set("centreOfMass", s.centre);
-        one.set("orientation", std::vector<double>{s.orientation.w(), s.orientation.x(),
-                                                   s.orientation.y(), s.orientation.z()});
-        one.set("velocity", s.velocity);
-        one.set("angularVelocity", s.angularVelocity);
-        one.set("fluidForce", b.load.force);
-        one.set("fluidTorque", b.load.torque);
+        const bodies::BodyState& s = b.state;
+        RigidBodyRecord& r = out[b.name];
+        r.mass = world_->mass(b.world);
+        r.centreOfMass = s.centre;
+        r.position = world_->pose(b.world).position;
+        r.orientation = s.orientation;
+        r.velocity = s.velocity;
+        r.angularVelocity = s.angularVelocity;
+        r.fluidForce = b.load.force;
+        r.fluidTorque = b.load.torque;
     }
-    d.write(file);
+    RigidBodyRecord::write(file, out);
 }
 
 std::vector<std::string> RigidBodies::describe() const {
     std::vector<std::string> lines;
     for (const Body& b : bodies_) {
-        const bodies::BodyState s = world_->state(b.world);
+        const bodies::BodyState& s = b.state;
         lines.push_back(b.name + ": rigid body of " + formatNumber("%.4g", world_->mass(b.world)) +
                         " kg, volume " + formatNumber("%.4g", b.volume) + " m^3 (mean density " +
                         formatNumber("%.4g", world_->mass(b.world) / b.volume) +
-                        " kg/m^3), centre of mass " + vec(s.centre));
+                        " kg/m^3), centre of mass " + formatVector("%.4g", s.centre));
     }
     return lines;
 }

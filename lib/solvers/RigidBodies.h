@@ -51,6 +51,7 @@ private:
         std::size_t world;     ///< its index in the world
         double volume;
         FluidSystem::BodyLoad load;  ///< the fluid's, last step
+        bodies::BodyState state;     ///< as written, and as the world was last set
     };
     std::unique_ptr<bodies::RigidBodyWorld> world_;
     std::vector<Body> bodies_;

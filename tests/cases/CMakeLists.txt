@@ -218,3 +218,7 @@ if(TARGET sphSample AND TARGET sphSolve AND TARGET sphSurface AND TARGET sphFoam
     set_tests_properties(${script} PROPERTIES TIMEOUT 180)
   endforeach()
 endif()
+
+# Two-way rigid bodies (issue 18): a crate thrown into a ball of water in zero gravity
+# hands it its momentum without making or losing any.
+spindrift_script_test(rigidMomentum 120 sphSample sphSolve)
