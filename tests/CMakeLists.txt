@@ -18,7 +18,7 @@ function(spindrift_tests module)
   gtest_discover_tests(${module}_tests WORKING_DIRECTORY ${workdir} DISCOVERY_TIMEOUT 60)
 endfunction()
 
-foreach(module core geometry sph models solvers surface whitewater render)
+foreach(module core geometry sph models bodies solvers surface whitewater render)
   spindrift_tests(${module})
 endforeach()
 

@@ -4,6 +4,7 @@
 
 #include <Eigen/Eigenvalues>
 
+#include <LinearMath/btConvexHullComputer.h>
 #include <btBulletDynamicsCommon.h>
 
 namespace spindrift::bodies {
@@ -64,6 +65,9 @@ struct RigidBodyWorld::Impl {
 RigidBodyWorld::RigidBodyWorld(const Vec3d& gravity, double margin)
     : impl_(std::make_unique<Impl>()) {
     impl_->world.setGravity(bt(gravity));
+    btContactSolverInfo& solver = impl_->world.getSolverInfo();
+    solver.m_numIterations = 30;
+    solver.m_splitImpulse = 1;
     impl_->margin = margin;
 }
 
@@ -91,10 +95,22 @@ std::size_t RigidBodyWorld::addBody(double mass,
     b.principal = axes;
     b.startCentre = solid.centre;
     b.mass = mass;
-    b.shape = std::make_unique<btConvexHullShape>();
+    // The hull's own corners, not every vertex of the surface (a sampled box has
+    // hundreds: each contact query is linear in them), shrunk by the margin that Bullet
+    // adds back around it, so that the contact surface is the body's.
+    std::vector<double> points;
+    points.reserve(3 * hull.size());
     for (const Vec3f& v : hull) {
         // In the body frame: about the centre, along the principal axes.
-        b.shape->addPoint(bt(Vec3d(axes.transpose() * (v.cast<double>() - solid.centre))), false);
+        const Vec3d local = axes.transpose() * (v.cast<double>() - solid.centre);
+        points.insert(points.end(), {local.x(), local.y(), local.z()});
+    }
+    btConvexHullComputer corners;
+    corners.compute(points.data(), 3 * int(sizeof(double)), int(hull.size()),
+                    btScalar(impl_->margin), btScalar(0.25));
+    b.shape = std::make_unique<btConvexHullShape>();
+    for (int k = 0; k < corners.vertices.size(); ++k) {
+        b.shape->addPoint(corners.vertices[k], false);
     }
     b.shape->recalcLocalAabb();
     b.shape->setMargin(btScalar(impl_->margin));

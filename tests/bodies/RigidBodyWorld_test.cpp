@@ -1,0 +1,95 @@
+#include "bodies/RigidBodyWorld.h"
+
+#include "common/BoxSurface.h"
+#include "core/SolidProperties.h"
+
+#include <gtest/gtest.h>
+
+#include <array>
+#include <vector>
+
+namespace spindrift::bodies {
+namespace {
+
+using Mesh = spindrift::test::BoxSurface;
+
+const Vec3d g(0, -9.81, 0);
+
+TEST(RigidBodyWorld, FreeFallFollowsGravity) {
+    // Bullet's semi-implicit Euler: after n steps of dt, y = y0 - g dt^2 n (n + 1) / 2.
+    RigidBodyWorld world(g, 1e-4);
+    const Mesh crate({0, 1, 0}, {0.1f, 1.1f, 0.1f});
+    const auto body = world.addBody(
+        0.5, SolidProperties::ofSurface(crate.vertices, crate.triangles), crate.vertices);
+    const double dt = 1e-3;
+    const int n = 200;
+    for (int k = 0; k < n; ++k) {
+        world.step(dt);
+    }
+    const BodyState s = world.state(body);
+    EXPECT_NEAR(s.velocity.y(), -9.81 * n * dt, 1e-4);  // single-precision Bullet
+    EXPECT_NEAR(s.centre.y(), 1.05 - 9.81 * dt * dt * n * (n + 1) / 2, 1e-4);
+    EXPECT_NEAR(world.mass(body), 0.5, 1e-12);
+}
+
+TEST(RigidBodyWorld, LoadBalancingGravityHoldsTheBody) {
+    // The fluid's buoyancy as applyLoad: m g up leaves the body where it is.
+    RigidBodyWorld world(g, 1e-4);
+    const Mesh crate({0, 0, 0}, {0.1f, 0.1f, 0.1f});
+    const auto body = world.addBody(
+        0.5, SolidProperties::ofSurface(crate.vertices, crate.triangles), crate.vertices);
+    for (int k = 0; k < 100; ++k) {
+        world.applyLoad(body, Vec3d(0, 0.5 * 9.81, 0), Vec3d::Zero());
+        world.step(1e-3);
+    }
+    EXPECT_NEAR((world.state(body).centre - Vec3d(0.05, 0.05, 0.05)).norm(), 0, 1e-6);
+}
+
+TEST(RigidBodyWorld, BodyComesToRestOnAStaticFloor) {
+    // A crate dropped 5 cm onto a floor mesh at y = 0 settles on the floor's margin: Bullet
+    // keeps each shape a margin out from its own, and the crate's hull is shrunk by its
+    // margin, so the bottom rests 1 margin up (measured 0.992 mm at a 1 mm margin). At
+    // 1e-4 m (0.1% of the crate) single-precision contact jitters (5 mm/s at rest):
+    // margins stay near 1% of a body.
+    const double margin = 1e-3;
+    RigidBodyWorld world(g, margin);
+    const Mesh floor({-1, -0.1f, -1}, {1, 0, 1});
+    world.addStatic(floor.vertices, floor.triangles);
+    const Mesh crate({0, 0.05f, 0}, {0.1f, 0.15f, 0.1f});
+    const auto body = world.addBody(
+        0.5, SolidProperties::ofSurface(crate.vertices, crate.triangles), crate.vertices);
+    for (int k = 0; k < 1500; ++k) {
+        world.step(1e-3);
+    }
+    const BodyState s = world.state(body);
+    EXPECT_LT(s.velocity.norm(), 1e-3);
+    EXPECT_LT(s.angularVelocity.norm(), 1e-2);
+    // pose(): the start frame moved with the body; its bottom corner is 1 margin up.
+    EXPECT_NEAR(world.pose(body).toWorld(Vec3d(0, 0.05, 0)).y(), margin, 2e-4)
+        << "centre " << s.centre.transpose() << " velocity " << s.velocity.transpose();
+    EXPECT_NEAR(s.centre.y(), 0.05 + margin, 2e-4);
+}
+
+TEST(RigidBodyWorld, StateRoundTripsThroughSetState) {
+    RigidBodyWorld world(g, 1e-4);
+    const Mesh crate({0, 0, 0}, {0.2f, 0.1f, 0.1f});
+    const auto body = world.addBody(2, SolidProperties::ofSurface(crate.vertices, crate.triangles),
+                                    crate.vertices);
+    BodyState s;
+    s.centre = Vec3d(1, 2, 3);
+    s.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(0.4, Vec3d::UnitY()));
+    s.velocity = Vec3d(0.5, 0, 0);
+    s.angularVelocity = Vec3d(0, 1, 0);
+    world.setState(body, s);
+    const BodyState back = world.state(body);
+    EXPECT_NEAR((back.centre - s.centre).norm(), 0, 1e-6);
+    EXPECT_NEAR(back.orientation.angularDistance(s.orientation), 0, 1e-6);
+    EXPECT_NEAR((back.velocity - s.velocity).norm(), 0, 1e-6);
+    EXPECT_NEAR((back.angularVelocity - s.angularVelocity).norm(), 0, 1e-6);
+    // The frame origin: x = position + R x0 puts the start centre at the centre.
+    const RigidPose p = world.pose(body);
+    EXPECT_NEAR((p.toWorld(Vec3d(0.1, 0.05, 0.05)) - s.centre).norm(), 0, 1e-6);
+}
+
+}  // namespace
+}  // namespace spindrift::bodies
