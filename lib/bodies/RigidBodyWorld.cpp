@@ -82,7 +82,8 @@ RigidBodyWorld::~RigidBodyWorld() {
 
 std::size_t RigidBodyWorld::addBody(double mass,
                                     const SolidProperties& solid,
-                                    const std::vector<Vec3f>& hull) {
+                                    const std::vector<Vec3f>& hull,
+                                    const Vec3d& planeNormal) {
     // Bullet wants the inertia diagonal in the body's own frame: the principal axes of the
     // tensor, a right-handed basis.
     const Eigen::Matrix3d inertia = solid.inertia * (mass / solid.volume);
@@ -126,6 +127,11 @@ std::size_t RigidBodyWorld::addBody(double mass,
     b.body = std::make_unique<btRigidBody>(info);
     b.body->setActivationState(DISABLE_DEACTIVATION);  // the fluid keeps moving it
     b.body->setDamping(0, 0);
+    if (planeNormal.squaredNorm() > 0) {
+        const Vec3d n = planeNormal.cwiseAbs().normalized();
+        b.body->setLinearFactor(bt(Vec3d::Ones() - n));
+        b.body->setAngularFactor(bt(n));
+    }
     impl_->world.addRigidBody(b.body.get());
     impl_->bodies.push_back(std::move(b));
     return impl_->bodies.size() - 1;

@@ -38,8 +38,13 @@ public:
 
     /// A dynamic body of `mass` (kg) whose unit-density solid is `solid` (m^5 inertia),
     /// with the convex hull of `hull` (its surface vertices, world frame at the start) as
-    /// its collision shape, starting at rest in its start pose; returns its index.
-    std::size_t addBody(double mass, const SolidProperties& solid, const std::vector<Vec3f>& hull);
+    /// its collision shape, starting at rest in its start pose; returns its index. A
+    /// non-zero `planeNormal` (a coordinate axis) keeps it moving in its start plane and
+    /// turning about the normal only.
+    std::size_t addBody(double mass,
+                        const SolidProperties& solid,
+                        const std::vector<Vec3f>& hull,
+                        const Vec3d& planeNormal = Vec3d::Zero());
     /// A static wall: a triangle mesh (world frame).
     void addStatic(const std::vector<Vec3f>& vertices,
                    const std::vector<std::array<int, 3>>& triangles);

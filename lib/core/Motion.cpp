@@ -67,6 +67,16 @@ Motion Motion::fromDict(const Dictionary& d) {
         }
         m.velocity_ = d.getOrDefault<Vec3d>("velocity", Vec3d::Zero());
         m.angularVelocity_ = d.getOrDefault<Vec3d>("angularVelocity", Vec3d::Zero());
+        if (d.found("planeNormal")) {
+            // Bullet holds motion per world axis: a coordinate axis only.
+            const Vec3d n = d.getCheck<Vec3d>(
+                "planeNormal",
+                [](const Vec3d& v) {
+                    return (v.array() != 0).count() == 1 && v.allFinite();
+                },
+                "a coordinate axis, e.g. (0 0 1)");
+            m.planeNormal_ = n.cwiseAbs().normalized();
+        }
     } else if (m.type_ == Type::table) {
         ValueReader in(d.tokens("values"), d.location("values"), d.scopedKey("values"));
         in.expected = "a list of (t (x y z) (roll pitch yaw))";

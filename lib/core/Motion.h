@@ -38,11 +38,11 @@ struct RigidPose {
 /// | constantVelocity | velocity (m/s); origin (m, (0 0 0))  | position = origin + velocity t |
 /// | rotation         | origin; axis; omega (rad/s) or rpm   | about the axis through origin  |
 /// | table            | values ((t (x y z) (roll pitch yaw))) | linear, slerp; held outside    |
-/// | rigidBody        | density (kg/m^3) or mass (kg); velocity, angularVelocity (start) | moved by the fluid's forces, gravity and contact (sphSolve) |
+/// | rigidBody        | density (kg/m^3) or mass (kg); velocity, angularVelocity (start); planeNormal (a coordinate axis) | moved by the fluid's forces, gravity and contact (sphSolve); with planeNormal only along its start plane and about the normal, as in a flume section |
 ///
 /// A rigidBody's pose is not a function of time: sphSolve integrates it (its frame at the
-/// start is the world's, pose(t) is the start pose) and writes it to `<t>/rigidBodies`,
-/// where sphRender reads it.
+/// start is the world's, pose(t) is the start pose) and writes it to
+/// `<t>/uniform/rigidBodies`, where sphRender reads it.
 ///
 /// The solver moves the walls to pose(t) at the start of every step, and gives each wall
 /// particle the velocity of the body there, which the wall friction and the density
@@ -64,6 +64,8 @@ public:
     /// the density is given), and the start velocities.
     double density() const { return density_; }
     double mass() const { return mass_; }
+    /// rigidBody: the axis its motion is held along and turns about only, (0 0 0) for free.
+    const Vec3d& planeNormal() const { return planeNormal_; }
     RigidPose pose(double t) const;
 
 private:
@@ -81,6 +83,7 @@ private:
     Vec3d angularVelocity_ = Vec3d::Zero();  ///< rigidBody: at the start, rad/s
     double density_ = 0;
     double mass_ = 0;
+    Vec3d planeNormal_ = Vec3d::Zero();
     std::vector<Row> table_;
 };
 

@@ -91,5 +91,25 @@ TEST(RigidBodyWorld, StateRoundTripsThroughSetState) {
     EXPECT_NEAR((p.toWorld(Vec3d(0.1, 0.05, 0.05)) - s.centre).norm(), 0, 1e-6);
 }
 
+TEST(RigidBodyWorld, PlanarBodyStaysInItsPlane) {
+    // planeNormal z: a push along z and torques about x and y do nothing; about z it turns.
+    RigidBodyWorld world(Vec3d::Zero(), 1e-3);
+    const Mesh crate({0, 0, 0}, {0.1f, 0.1f, 0.04f});
+    const auto body = world.addBody(
+        0.2, SolidProperties::ofSurface(crate.vertices, crate.triangles), crate.vertices,
+        Vec3d(0, 0, 1));
+    for (int k = 0; k < 100; ++k) {
+        world.applyLoad(body, Vec3d(1, 0, 5), Vec3d(0.01, 0.01, 0.001));
+        world.step(1e-3);
+    }
+    const BodyState s = world.state(body);
+    EXPECT_NEAR(s.centre.z(), 0.02, 1e-7);
+    EXPECT_NEAR(s.velocity.z(), 0, 1e-7);
+    EXPECT_GT(s.velocity.x(), 0.4);  // 1 N on 0.2 kg for 0.1 s: 0.5 m/s
+    EXPECT_NEAR(s.angularVelocity.x(), 0, 1e-7);
+    EXPECT_NEAR(s.angularVelocity.y(), 0, 1e-7);
+    EXPECT_GT(std::abs(s.angularVelocity.z()), 0);
+}
+
 }  // namespace
 }  // namespace spindrift::bodies

@@ -51,10 +51,25 @@ TEST(Motion, Errors) {
     EXPECT_EQ(error("motion { type table;\nvalues ((0 (0 0 0) (0 0 0)) (0 (1 0 0) (0 0 0))); }"),
               "sampleDict:2: motion/values: expected increasing times, found 0 after 0");
     EXPECT_EQ(error("motion { type spin; }"),
-              "sampleDict:1: motion/type: unknown 'spin'; valid: constantVelocity, none, rotation, "
-              "static, table");
+              "sampleDict:1: motion/type: unknown 'spin'; valid: constantVelocity, none, rigidBody, "
+              "rotation, static, table");
     EXPECT_EQ(error("motion { type rotation; origin (0 0 0); axis (0 0 1); }"),
               "sampleDict:1: motion/omega: expected one of 'omega' (rad/s) or 'rpm'");
+    EXPECT_EQ(error("motion { type rigidBody; }"),
+              "sampleDict:1: motion: expected one of density (kg/m^3) or mass (kg), found "
+              "neither");
+    const std::string tilted = error("motion { type rigidBody; mass 1; planeNormal (0 1 1); }");
+    EXPECT_NE(tilted.find("motion/planeNormal"), std::string::npos) << tilted;
+    EXPECT_NE(tilted.find("a coordinate axis"), std::string::npos) << tilted;
+}
+
+TEST(Motion, RigidBodyKeepsItsPlane) {
+    const Motion m = Motion::fromDict(Dictionary::parse(
+        "type rigidBody; density 500; velocity (1 0 0); planeNormal (0 0 -2);"));
+    EXPECT_TRUE(m.dynamic());
+    EXPECT_EQ(m.density(), 500);
+    EXPECT_EQ(m.planeNormal(), Vec3d(0, 0, 1));
+    EXPECT_EQ(m.pose(3.0).linearVelocity, Vec3d(1, 0, 0));  // its start, at any time
 }
 
 Motion motion(const std::string& text) {
