@@ -133,6 +133,18 @@ CaseRenderer::CaseRenderer(const Case& run, RenderSettings settings)
             boundaryFiles_.push_back(walls / (n + ".ply"));
         }
     }
+    for (const auto& [name, material] : settings_.boundary.materials) {
+        if (std::none_of(boundaryFiles_.begin(), boundaryFiles_.end(),
+                         [&](const fs::path& f) { return f.stem() == name; })) {
+            std::string found;
+            for (const auto& f : boundaryFiles_) {
+                found += (found.empty() ? "" : ", ") + f.stem().string();
+            }
+            throw Error(run_.path("system/renderDict").string() + ": boundary/materials/" + name +
+                        ": expected the name of a boundary drawn, found '" + name +
+                        "' (drawn: " + (found.empty() ? "none" : found) + ")");
+        }
+    }
 }
 
 std::vector<geometry::TriangleMesh> CaseRenderer::boundaryMeshes(const Instant& t) {
@@ -471,9 +483,15 @@ std::unique_ptr<Scene> CaseRenderer::buildScene(const ViewSettings& view,
         }
     }
     if (view.draws(Layer::boundary)) {
-        const int m = scene->addMaterial(settings_.boundary.material);
-        for (const auto& w : in.walls) {
-            scene->addMesh(w, m, settings_.boundary.culling, settings_.boundary.castShadows);
+        const int shared = scene->addMaterial(settings_.boundary.material);
+        for (std::size_t b = 0; b < in.walls.size(); ++b) {
+            const auto own = settings_.boundary.materials.find(boundaryFiles_[b].stem().string());
+            const int m = own == settings_.boundary.materials.end()
+                              ? shared
+                              : scene->addMaterial(own->second);
+            const bool body = b < boundaryMotion_.size() && boundaryMotion_[b].dynamic();
+            scene->addMesh(in.walls[b], m, body ? Scene::Culling::none : settings_.boundary.culling,
+                           settings_.boundary.castShadows);
         }
     }
     if (view.draws(Layer::surface)) {

@@ -47,11 +47,15 @@ Vec3f direction(const Dictionary& d, std::string_view key, const Vec3f& fallback
         key, fallback, [](const Vec3f& v) { return v.norm() > 0.0f; }, "a non-zero vector");
 }
 
+Material readMaterialEntries(const Dictionary* d, const Material& fallback);
+
 Material readMaterial(const Dictionary* parent, const Material& fallback) {
     const Dictionary* d = parent ? parent->findDict("material") : nullptr;
-    if (!d) {
-        return fallback;
-    }
+    return d ? readMaterialEntries(d, fallback) : fallback;
+}
+
+/// A material dictionary's own entries (`type`, `colour`, ...) over `fallback`.
+Material readMaterialEntries(const Dictionary* d, const Material& fallback) {
     const std::string type =
         choose(*d, "type", {Material::typeName(fallback.type), "diffuse", "glossy", "water"});
     Material m = fallback;
@@ -399,6 +403,17 @@ RenderSettings RenderSettings::read(const Dictionary& dict) {
         s.boundary.names = d->getOrDefault<std::vector<std::string>>("names", {});
         s.boundary.culling = cullingByName(choose(*d, "culling", {"front", "back", "none"}));
         s.boundary.castShadows = d->getOrDefault<bool>("castShadows", true);
+        if (const Dictionary* each = d->findDict("materials")) {
+            for (const std::string& name : each->keys()) {
+                if (!each->isDict(name)) {
+                    throw Error::at(each->location(name), each->scopedKey(name),
+                                    "expected a material { type ...; } for boundary '" + name +
+                                        "', found a plain entry");
+                }
+                s.boundary.materials[name] =
+                    readMaterialEntries(&each->subDict(name), s.boundary.material);
+            }
+        }
     }
     if (const Dictionary* d = dict.findDict("volume")) {
         readVolume(*d, s.volume);

@@ -8,6 +8,7 @@
 #include "render/Scene.h"
 #include "render/ScreenSpaceFluid.h"
 
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -73,8 +74,13 @@ struct GeometryLayer {
 /// `boundaries/<name>/motion`. sphSample's tank surface is a closed box whose faces point out
 /// of the box (it is the zero level of the wall's distance grid), so culling `front` (faces
 /// turned toward the ray) opens its near walls and keeps the floor and the far walls.
+///
+/// `materials { <name> { type ...; colour ...; } }` gives single boundaries their own (the
+/// crates of floatingBox). Dynamic bodies (motion rigidBody) are closed bodies seen from
+/// outside: they are never culled.
 struct BoundaryLayer {
     Material material = Material::glossy(Vec3f(0.72f, 0.72f, 0.74f), 0.04f, 60.0f);
+    std::map<std::string, Material> materials;       ///< by boundary name, over `material`
     std::vector<std::string> names;                  ///< empty: every <name>.ply there
     Scene::Culling culling = Scene::Culling::front;  ///< front: a cutaway of sphSample's tank
     bool castShadows = true;

@@ -441,6 +441,9 @@ void Simulation::writeTime(const std::string& name) {
         const sph::ParticleSet& walls = system_->boundary();
         const auto& body = walls.label("body");
         for (std::size_t k = 0; k < bodyNames_.size(); ++k) {
+            if (!system_->bodyMotions()[k].moving()) {
+                continue;  // a static wall stays as constant/boundary has it
+            }
             sph::ParticleSet one(bodyNames_[k], sph::ParticleSet::Kind::boundary);
             auto& u = one.addVector("U");
             std::vector<Vec3> xs, us;

@@ -222,3 +222,12 @@ endif()
 # Two-way rigid bodies (issue 18): a crate thrown into a ball of water in zero gravity
 # hands it its momentum without making or losing any.
 spindrift_script_test(rigidMomentum 120 sphSample sphSolve)
+
+# Floating crates of 250 and 750 kg/m^3 placed at their draughts stay near them
+# (Archimedes; issue 18). About 60 s.
+spindrift_script_test(rigidFloating 300 sphSample sphSolve)
+
+# The floatingBox tutorial (issue 18) by its own Allrun in a temporary copy, to 1 s: the
+# bodies' particles follow their written poses, no water inside them, the crates float in
+# the order of their densities, the heavy ball lies on the floor. About 90 s.
+spindrift_script_test(floatingBox 400 sphSample sphSolve sphSurface sphRender sphToVTK)

@@ -103,6 +103,31 @@ views { top { camera { position (0 0 5); lookAt (0 0 0); up (0 1 0); } draw (bou
     EXPECT_NEAR(moved.lo.z(), 1.0, 1e-6);  // lifted by 1
 }
 
+TEST(CaseRenderer, BoundaryMaterialNamesAnUnknownBoundary) {
+    spindrift::test::TestDir dir;
+    writeWallCase(dir.path());
+    const Case run(dir.path());
+    try {
+        CaseRenderer renderer(run, settingsFor(R"(
+boundary { materials { padle { type diffuse; colour (0.6 0.4 0.2); } } }
+views { top { camera { position (0 0 5); lookAt (0 0 0); up (0 1 0); } draw (boundary); } }
+)"));
+        FAIL() << "a material for a boundary that is not there was accepted";
+    } catch (const Error& e) {
+        EXPECT_NE(
+            std::string(e.what()).find("boundary/materials/padle: expected the name of a "
+                                       "boundary drawn, found 'padle' (drawn: floor, paddle)"),
+            std::string::npos)
+            << e.what();
+    }
+    // The right name is taken.
+    CaseRenderer renderer(run, settingsFor(R"(
+boundary { materials { paddle { type diffuse; colour (0.6 0.4 0.2); } } }
+views { top { camera { position (0 0 5); lookAt (0 0 0); up (0 1 0); } draw (boundary); } }
+)"));
+    EXPECT_EQ(renderer.boundaryFiles().size(), 2u);
+}
+
 TEST(CaseRenderer, ExrFramesDecodeWithTheRequestedSize) {
     spindrift::test::TestDir dir;
     writeWallCase(dir.path());
