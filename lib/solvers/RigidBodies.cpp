@@ -40,7 +40,7 @@ RigidBodies::RigidBodies(const std::filesystem::path& boundaryDir,
         Body b;
         b.name = names[k];
         b.boundary = k;
-        b.world = world_->addBody(mass, solid, surface.vertices);
+        b.world = world_->addBody(mass, solid, surface.vertices, motions[k].planeNormal());
         b.volume = solid.volume;
         b.state = world_->state(b.world);
         bodies_.push_back(b);
