@@ -14,6 +14,9 @@
 # counterpart: run it with PEER=0). SOURCES=1 adds a nozzle pouring down from (1 2 0) (a
 # disc of 0.1 m at 2 m/s) to both, and to ours a sink over the far end of the floor (the
 # peer has none), to measure what emitting and deleting cost a step (our `sources` line).
+# BODY=1 adds to ours a crate of 500 kg/m^3, 0.3 x 0.2 x 0.3 m, on the floor in the surge's
+# path, moved by the water and Bullet (our `rigidBodies` line; the peer's dynamic bodies
+# need its PositionBasedDynamics build, which the pip wheel lacks: run it with PEER=0).
 set -euo pipefail
 build=$(cd "$1" && pwd)
 threads=${2:-2}
@@ -86,12 +89,24 @@ emitters { nozzle { type disc; centre (1 2 0); direction (0 -1 0); radius 0.1; s
 sinks { end { type box; min (1.7 0 -1); max (3 0.4 1); } }
 EOF
     fi
+    if [ "${BODY:-0}" = 1 ]; then
+        python3 - "$work/ours/system/sampleDict" <<'PY'
+import sys
+path = sys.argv[1]
+text = open(path).read()
+crate = ("crate { type box; min (0.5 0.01 -0.15); max (0.8 0.21 0.15); "
+         "motion { type rigidBody; density 500; } }")
+text = text.replace("inverted true; } }", "inverted true; } " + crate + " }")
+assert crate in text, "bench/solver/makeCase.py's boundaries line changed"
+open(path, "w").write(text)
+PY
+    fi
     "$build/bin/sphSample" -case "$work/ours" > "$work/ours/log.sphSample" 2>&1
     grep -E "particles" "$work/ours/log.sphSample" | head -3
     /usr/bin/time -f "ours wall %e s, cpu %U s, peak %M kB" \
       "$build/bin/sphSolve" -case "$work/ours" -threads "$threads" > "$work/ours/log.sphSolve" 2>&1 || true
     tail -1 "$work/ours/log.sphSolve"
-    grep -E "^ +(solve|checks|sources) |^Source " "$work/ours/log.sphSolve" || true
+    grep -E "^ +(solve|checks|sources|rigidBodies) |^Source |^Body " "$work/ours/log.sphSolve" || true
 fi
 
 python3 - "$work" "$seconds" <<'PY'

@@ -278,8 +278,11 @@ std::vector<FluidSystem::BodyLoad> FluidSystem::bodyLoads(const std::vector<Vec3
 }
 
 void FluidSystem::recordWallFriction() const {
+    if (!hasDynamicBodies()) {
+        return;
+    }
     frictionLoads_.assign(motions_.size(), BodyLoad{});
-    if (settings_.viscosity && hasDynamicBodies() && !boundary_.empty() && size() > 0) {
+    if (settings_.viscosity && !boundary_.empty() && size() > 0) {
         std::visit([&](const auto& k) { wallLoads<true>(k, frictionLoads_); }, kernel_);
     }
 }

@@ -6,7 +6,8 @@ friction raised from water's 1e-6 to the other tutorials' 0.01 m^2/s so that fri
 carries a good part of the exchange. Whatever the crate gives the fluid it loses: fluid plus crate momentum
 stays its start value, while the fluid takes most of it. A closed tank would not do: its
 walls push the fluid too. Then a restart from 0.2 s, the crate inside the ball, writes
-0.3 s to the byte (the crate's state in <time>/uniform/rigidBodies).
+0.3 s to the byte (the crate's state in <time>/uniform/rigidBodies), and penalty walls with
+a rigid body are refused.
 
 usage: rigidMomentum.py <bin dir> <source dir>
 """
@@ -58,6 +59,30 @@ def body(time_dir):
     return mass, vec("velocity"), vec("centreOfMass")
 
 
+def momentum_error(case):
+    """The worst relative change of fluid + crate momentum over the written times, the
+    fluid's share of it at the last, and the fluid particles found inside the crate."""
+    props = open(os.path.join(case, "constant", "particleProperties")).read()
+    m = float(re.search(r"phases.*?\bmass\s+([0-9.e+-]+)", props, re.S).group(1))
+    p0 = None
+    worst = share = 0.0
+    inside = 0
+    for t in time_folders(case)[1:]:
+        U = field_values(os.path.join(case, t, "fluid", "U"))
+        fluid = [m * sum(u[k] for u in U) for k in range(3)]
+        mass, v, centre = body(os.path.join(case, t))
+        if p0 is None:
+            p0 = mass * SPEED  # 0.032 kg m/s: 0.064 kg at 0.5 m/s
+        total = [fluid[k] + mass * v[k] for k in range(3)]
+        # Measured (DFSPH): the total within 0.067% of its start value at every time
+        # (without the recorded friction, 3.4% too much went into the fluid at the impact).
+        worst = max(worst, max(abs(total[0] - p0), abs(total[1]), abs(total[2])) / p0)
+        share = fluid[0] / p0
+        x = field_values(os.path.join(case, t, "fluid", "positions"))
+        inside += sum(1 for q in x if all(abs(q[k] - centre[k]) < HALF - 0.002 for k in range(3)))
+    return worst, share, inside
+
+
 def main():
     work = tempfile.mkdtemp(prefix="rigidMomentum.")
     case = os.path.join(work, "throw")
@@ -76,29 +101,10 @@ def main():
                                capture_output=True, text=True)
             if not check(p.returncode == 0, app + " runs", p.stdout[-3000:] + p.stderr[-2000:]):
                 return check.summary()
-        props = open(os.path.join(case, "constant", "particleProperties")).read()
-        m = float(re.search(r"phases.*?\bmass\s+([0-9.e+-]+)", props, re.S).group(1))
         times = time_folders(case)[1:]
         check(len(times) == 15, "15 times written", str(times))
-        p0 = None
-        worst = 0.0
-        share = 0.0
-        for t in times:
-            U = field_values(os.path.join(case, t, "fluid", "U"))
-            fluid = [m * sum(u[k] for u in U) for k in range(3)]
-            mass, v, centre = body(os.path.join(case, t))
-            if p0 is None:
-                p0 = mass * SPEED  # 0.032 kg m/s: 0.064 kg at 0.5 m/s
-            total = [fluid[k] + mass * v[k] for k in range(3)]
-            # Measured: the total within 0.067% of its start value at every time (without
-            # the recorded friction, 3.4% too much went into the fluid at the impact); the
-            # bound leaves room for the float sums of 1,400 particles.
-            error = max(abs(total[0] - p0), abs(total[1]), abs(total[2])) / p0
-            worst = max(worst, error)
-            share = fluid[0] / p0
-            x = field_values(os.path.join(case, t, "fluid", "positions"))
-            inside = sum(1 for q in x if all(abs(q[k] - centre[k]) < HALF - 0.002 for k in range(3)))
-            check(inside == 0, "t = %s: no fluid particle inside the crate (%d)" % (t, inside))
+        worst, share, inside = momentum_error(case)
+        check(inside == 0, "no fluid particle inside the crate at any written time (%d)" % inside)
         check(worst < 0.005, "fluid + crate momentum within 0.5%% of its start (worst %.3f%%)"
               % (100 * worst))
         # Measured 71% in the fluid by 0.3 s: the crate has pushed well into the ball.
@@ -118,6 +124,38 @@ def main():
         check(first == again, "a restart from 0.2 s writes 0.3 s to the byte",
               p.stdout[-1500:] + p.stderr[-1500:] +
               "files differing: %s" % sorted(k for k in first if first[k] != again.get(k)))
+
+        # Every pressure solver hands the momentum over: measured worst 0.06% (SESPH),
+        # 0.22% (PCISPH), 0.29% (IISPH), 0.30% (ISPH), 0.01% (PBF).
+        solution = os.path.join(case, "system", "sphSolution")
+        text = open(solution).read()
+        for solver in ("SESPH", "IISPH", "PCISPH", "PBF", "ISPH"):
+            with open(solution, "w") as f:
+                f.write(re.sub(r"pressureSolver\s*\{[^}]*\}", "pressureSolver { type %s; %s}" % (
+                    solver, "equationOfState { type tait; soundSpeed 20; gamma 7; } "
+                    if solver == "SESPH" else ""), text, count=1))
+            for t in time_folders(case)[1:]:
+                shutil.rmtree(os.path.join(case, t))
+            p = subprocess.run([os.path.join(BIN, "sphSolve"), "-case", case], env=env,
+                               capture_output=True, text=True)
+            if not check(p.returncode == 0, solver + " runs the throw", p.stderr[-1500:]):
+                continue
+            worst, share, inside = momentum_error(case)
+            check(worst < 0.01 and share > 0.5 and inside == 0,
+                  "%s: momentum within 1%% (worst %.2f%%), %.0f%% of it in the fluid, none "
+                  "inside the crate (%d)" % (solver, 100 * worst, 100 * share, inside))
+        with open(solution, "w") as f:
+            f.write(text)
+
+        # Penalty walls push the fluid with a force that is no pressure the body could take
+        # back: refused, naming the entry.
+        edit_once(os.path.join(case, "system", "sphSchemes"), r"type        akinci2012;",
+                  "type        penalty;")
+        p = subprocess.run([os.path.join(BIN, "sphSolve"), "-case", case], env=env,
+                           capture_output=True, text=True)
+        check(p.returncode != 0 and "sphSchemes" in p.stderr and "boundary/type: expected "
+              "akinci2012 for rigid bodies" in p.stderr and "found penalty" in p.stderr,
+              "penalty walls with a rigid body are refused, naming the entry", p.stderr[-800:])
     finally:
         shutil.rmtree(work, ignore_errors=True)
     return check.summary()
