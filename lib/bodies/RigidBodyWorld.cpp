@@ -68,6 +68,7 @@ RigidBodyWorld::RigidBodyWorld(const Vec3d& gravity, double margin)
     btContactSolverInfo& solver = impl_->world.getSolverInfo();
     solver.m_numIterations = 30;
     solver.m_splitImpulse = 1;
+    impl_->world.getDispatchInfo().m_enableSatConvex = true;
     impl_->margin = margin;
 }
 
@@ -97,8 +98,7 @@ std::size_t RigidBodyWorld::addBody(double mass,
     b.startCentre = solid.centre;
     b.mass = mass;
     // The hull's own corners, not every vertex of the surface (a sampled box has
-    // hundreds: each contact query is linear in them), shrunk by the margin that Bullet
-    // adds back around it, so that the contact surface is the body's.
+    // hundreds: each contact query is linear in them).
     std::vector<double> points;
     points.reserve(3 * hull.size());
     for (const Vec3f& v : hull) {
@@ -108,12 +108,16 @@ std::size_t RigidBodyWorld::addBody(double mass,
     }
     btConvexHullComputer corners;
     corners.compute(points.data(), 3 * int(sizeof(double)), int(hull.size()),
-                    btScalar(impl_->margin), btScalar(0.25));
+                    btScalar(0), btScalar(0));
     b.shape = std::make_unique<btConvexHullShape>();
     for (int k = 0; k < corners.vertices.size(); ++k) {
         b.shape->addPoint(corners.vertices[k], false);
     }
     b.shape->recalcLocalAabb();
+    // Contacts of a hull clipped as polygons (SAT) on its own faces, margins left out: a
+    // crate rests on the floor and on another crate where its surface is (with GJK on the
+    // margins it skidded off a crate it was dropped on, and rested a margin high).
+    b.shape->initializePolyhedralFeatures();
     b.shape->setMargin(btScalar(impl_->margin));
     btTransform start;
     start.setBasis(btBasis(axes));

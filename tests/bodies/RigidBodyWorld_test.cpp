@@ -46,11 +46,8 @@ TEST(RigidBodyWorld, LoadBalancingGravityHoldsTheBody) {
 }
 
 TEST(RigidBodyWorld, BodyComesToRestOnAStaticFloor) {
-    // A crate dropped 5 cm onto a floor mesh at y = 0 settles on the floor's margin: Bullet
-    // keeps each shape a margin out from its own, and the crate's hull is shrunk by its
-    // margin, so the bottom rests 1 margin up (measured 0.992 mm at a 1 mm margin). At
-    // 1e-4 m (0.1% of the crate) single-precision contact jitters (5 mm/s at rest):
-    // margins stay near 1% of a body.
+    // A crate dropped 5 cm onto a floor mesh at y = 0 settles on it: its hull's contacts
+    // are clipped on its faces (SAT), margins left out (measured 5 micrometres low, at rest).
     const double margin = 1e-3;
     RigidBodyWorld world(g, margin);
     const Mesh floor({-1, -0.1f, -1}, {1, 0, 1});
@@ -64,10 +61,10 @@ TEST(RigidBodyWorld, BodyComesToRestOnAStaticFloor) {
     const BodyState s = world.state(body);
     EXPECT_LT(s.velocity.norm(), 1e-3);
     EXPECT_LT(s.angularVelocity.norm(), 1e-2);
-    // pose(): the start frame moved with the body; its bottom corner is 1 margin up.
-    EXPECT_NEAR(world.pose(body).toWorld(Vec3d(0, 0.05, 0)).y(), margin, 2e-4)
+    // pose(): the start frame moved with the body; its bottom corner is on the floor.
+    EXPECT_NEAR(world.pose(body).toWorld(Vec3d(0, 0.05, 0)).y(), 0, 1e-4)
         << "centre " << s.centre.transpose() << " velocity " << s.velocity.transpose();
-    EXPECT_NEAR(s.centre.y(), 0.05 + margin, 2e-4);
+    EXPECT_NEAR(s.centre.y(), 0.05, 1e-4);
 }
 
 TEST(RigidBodyWorld, StateRoundTripsThroughSetState) {
@@ -95,9 +92,9 @@ TEST(RigidBodyWorld, PlanarBodyStaysInItsPlane) {
     // planeNormal z: a push along z and torques about x and y do nothing; about z it turns.
     RigidBodyWorld world(Vec3d::Zero(), 1e-3);
     const Mesh crate({0, 0, 0}, {0.1f, 0.1f, 0.04f});
-    const auto body = world.addBody(
-        0.2, SolidProperties::ofSurface(crate.vertices, crate.triangles), crate.vertices,
-        Vec3d(0, 0, 1));
+    const auto body =
+        world.addBody(0.2, SolidProperties::ofSurface(crate.vertices, crate.triangles),
+                      crate.vertices, Vec3d(0, 0, 1));
     for (int k = 0; k < 100; ++k) {
         world.applyLoad(body, Vec3d(1, 0, 5), Vec3d(0.01, 0.01, 0.001));
         world.step(1e-3);
@@ -109,6 +106,31 @@ TEST(RigidBodyWorld, PlanarBodyStaysInItsPlane) {
     EXPECT_NEAR(s.angularVelocity.x(), 0, 1e-7);
     EXPECT_NEAR(s.angularVelocity.y(), 0, 1e-7);
     EXPECT_GT(std::abs(s.angularVelocity.z()), 0);
+}
+
+TEST(RigidBodyWorld, BodiesStackOnEachOther) {
+    // A crate dropped onto another that rests on the floor comes to rest on it, each on the
+    // surface below it (measured within 10 micrometres).
+    const double margin = 1e-3;
+    RigidBodyWorld world(g, margin);
+    const Mesh floor({-1, -0.1f, -1}, {1, 0, 1});
+    world.addStatic(floor.vertices, floor.triangles);
+    const Mesh lower({0, 0, 0}, {0.1f, 0.1f, 0.1f});
+    const Mesh upper({0.01f, 0.15f, 0.01f}, {0.09f, 0.25f, 0.09f});
+    const auto a = world.addBody(0.5, SolidProperties::ofSurface(lower.vertices, lower.triangles),
+                                 lower.vertices);
+    const auto b = world.addBody(0.5, SolidProperties::ofSurface(upper.vertices, upper.triangles),
+                                 upper.vertices);
+    for (int k = 0; k < 1500; ++k) {
+        world.step(1e-3);
+    }
+    EXPECT_NEAR(world.state(a).centre.y(), 0.05, 1e-4);
+    EXPECT_NEAR(world.state(b).centre.y(), 0.15, 1e-4)
+        << "the upper crate on the lower one; lower at " << world.state(a).centre.transpose()
+        << ", upper at " << world.state(b).centre.transpose();
+    EXPECT_LT(world.state(b).velocity.norm(), 1e-3);
+    EXPECT_NEAR(world.state(b).centre.x(), 0.05, 1e-3);  // it did not skid off
+    EXPECT_NEAR(world.state(b).centre.z(), 0.05, 1e-3);
 }
 
 }  // namespace
