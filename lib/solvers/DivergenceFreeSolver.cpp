@@ -241,12 +241,15 @@ PressureStats DivergenceFreeSolver::step(FluidSystem& system, Real dt) {
         fluid.addScalar("kappaV");
     }
     // The previous step's end left lists, densities and alpha of these positions, unless
-    // this is the first step, the walls moved or particles came or went since (then the
-    // lists are rebuilt, without reordering), or someone rebuilt the lists since (and may
-    // have reordered the fluid).
-    if (!prepared_ || preparedFor_ != &system || preparedChanges_ != system.particleChanges() ||
-        system.hasMovingBoundaries()) {
+    // this is the first step or particles came or went since (then the lists are rebuilt,
+    // without reordering), the walls moved since (then only the fluid-wall lists are), or
+    // someone rebuilt the lists since (and may have reordered the fluid).
+    if (!prepared_ || preparedFor_ != &system || preparedChanges_ != system.particleChanges()) {
         stats.neighbourSearchTime += system.refreshNeighbours();
+        std::visit([&](const auto& k) { prepare(k, system); }, system.kernel());
+    } else if (system.hasMovingBoundaries()) {
+        // Only the walls moved since those lists (the bodies step after the fluid).
+        stats.neighbourSearchTime += system.refreshWallNeighbours();
         std::visit([&](const auto& k) { prepare(k, system); }, system.kernel());
     } else if (preparedUpdate_ != system.search().updates()) {
         std::visit([&](const auto& k) { prepare(k, system); }, system.kernel());

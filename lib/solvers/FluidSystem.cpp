@@ -217,6 +217,12 @@ double FluidSystem::refreshNeighbours() {
     return secondsSince(start);
 }
 
+double FluidSystem::refreshWallNeighbours() {
+    const auto start = std::chrono::steady_clock::now();
+    search_.refreshBoundary();
+    return secondsSince(start);
+}
+
 void FluidSystem::placeBoundaries(double t) {
     if (!moving_) {
         return;

@@ -209,6 +209,10 @@ public:
     /// reordering schedule of updateNeighbours() must not advance (DFSPH's first step, when
     /// the lists of the previous step's end are not at hand). Returns the seconds spent.
     double refreshNeighbours();
+    /// After placeBoundaries() moved the walls, the fluid unmoved since the last search:
+    /// only the fluid-wall lists afresh (the same lists refreshNeighbours() would give).
+    /// Seconds taken.
+    double refreshWallNeighbours();
     /// The index of the step about to be taken (steps since the case's first time); -1
     /// (the default) lets the search count its own updates instead.
     void setStep(std::int64_t index) {

@@ -276,20 +276,7 @@ void NeighbourSearch::rebuild(const VectorField& positions, bool reorderNow, Par
             timings_.sort = seconds(t1, Clock::now());
         }
     }
-    switch (settings_.scheme) {
-        case NeighbourScheme::indexSort:
-            findCellRanges<NeighbourScheme::indexSort>();
-            break;
-        case NeighbourScheme::zIndexSort:
-            findCellRanges<NeighbourScheme::zIndexSort>();
-            break;
-        case NeighbourScheme::spatialHashing:
-            findCellRanges<NeighbourScheme::spatialHashing>();
-            break;
-        case NeighbourScheme::compactHashing:
-            findCellRanges<NeighbourScheme::compactHashing>();
-            break;
-    }
+    findCellRanges(true);
     const auto t2 = Clock::now();
     timings_.grid = seconds(t0, t2) - timings_.sort;
     if (settings_.storeLists) {
@@ -302,11 +289,43 @@ void NeighbourSearch::rebuild(const VectorField& positions, bool reorderNow, Par
     ++updates_;
 }
 
+void NeighbourSearch::refreshBoundary() {
+    using Clock = std::chrono::steady_clock;
+    const auto t0 = Clock::now();
+    timings_ = {};
+    findCellRanges(false);
+    const auto t1 = Clock::now();
+    timings_.grid = seconds(t0, t1);
+    if (settings_.storeLists) {
+        buildLists(false);
+    }
+    timings_.lists = seconds(t1, Clock::now());
+}
+
+void NeighbourSearch::findCellRanges(bool fluidToo) {
+    switch (settings_.scheme) {
+        case NeighbourScheme::indexSort:
+            findCellRanges<NeighbourScheme::indexSort>(fluidToo);
+            break;
+        case NeighbourScheme::zIndexSort:
+            findCellRanges<NeighbourScheme::zIndexSort>(fluidToo);
+            break;
+        case NeighbourScheme::spatialHashing:
+            findCellRanges<NeighbourScheme::spatialHashing>(fluidToo);
+            break;
+        case NeighbourScheme::compactHashing:
+            findCellRanges<NeighbourScheme::compactHashing>(fluidToo);
+            break;
+    }
+}
+
 template <NeighbourScheme S>
-void NeighbourSearch::findCellRanges() {
+void NeighbourSearch::findCellRanges(bool fluidToo) {
     const Index cells = fluid_.cellCount();
-    fluidRanges_.resize(std::size_t(cells) * maxRanges);
-    fluidRangeCount_.resize(cells);
+    if (fluidToo) {
+        fluidRanges_.resize(std::size_t(cells) * maxRanges);
+        fluidRangeCount_.resize(cells);
+    }
     const bool withBoundary = hasBoundary();
     boundaryRanges_.resize(withBoundary ? std::size_t(cells) * maxRanges : 0);
     boundaryRangeCount_.assign(cells, 0);
@@ -322,7 +341,9 @@ void NeighbourSearch::findCellRanges() {
         for (Index c = static_cast<Index>(b * block); c < end; ++c) {
             const CellCoord cc = fluid_.cellCoord(c);
             SlotRange* out = fluidRanges_.data() + std::size_t(c) * maxRanges;
-            if constexpr (S == NeighbourScheme::compactHashing) {
+            if (!fluidToo) {
+                // the fluid's ranges stand
+            } else if constexpr (S == NeighbourScheme::compactHashing) {
                 fluidRangeCount_[c] =
                     static_cast<std::uint8_t>(fluid_.rangesAroundMemo(cc, out, memo));
             } else {
@@ -336,7 +357,7 @@ void NeighbourSearch::findCellRanges() {
     });
 }
 
-void NeighbourSearch::buildLists() {
+void NeighbourSearch::buildLists(bool fluidToo) {
     const Index n = fluid_.size();
     const Index cells = fluid_.cellCount();
     const bool withBoundary = hasBoundary();
@@ -362,7 +383,9 @@ void NeighbourSearch::buildLists() {
     boundaryStart_.resize(withBoundary ? n : 0);
     auto& fOffsets = fluidLists_.offsets();
     auto& bOffsets = boundaryLists_.offsets();
-    fOffsets.assign(std::size_t(n) + 1, 0);
+    if (fluidToo) {
+        fOffsets.assign(std::size_t(n) + 1, 0);
+    }
     bOffsets.assign(withBoundary ? std::size_t(n) + 1 : 0, 0);
 
     candidates_.resize(std::size_t(std::max(1, threadCount())) * 2);
@@ -385,8 +408,10 @@ void NeighbourSearch::buildLists() {
             for (Index c = chunkCell[k]; c < chunkCell[k + 1]; ++c) {
                 const SlotRange slots = fluid_.cellSlots(c);
                 const Box box = boxOf(fluid_, slots);
-                gather(fc, fluid_, fluidRanges_.data() + std::size_t(c) * maxRanges,
-                       fluidRangeCount_[c], box, limit);
+                if (fluidToo) {
+                    gather(fc, fluid_, fluidRanges_.data() + std::size_t(c) * maxRanges,
+                           fluidRangeCount_[c], box, limit);
+                }
                 if (withBoundary) {
                     gather(bc, boundary_, boundaryRanges_.data() + std::size_t(c) * maxRanges,
                            boundaryRangeCount_[c], box, limit);
@@ -394,12 +419,14 @@ void NeighbourSearch::buildLists() {
                 for (Index s = slots.begin; s < slots.end; ++s) {
                     const Index p = SP[s];
                     chunkOf_[p] = static_cast<Index>(k);
-                    reserveOut(chunk.fluid, fUsed + fc.count + lanes);
-                    const Index nf = testCandidates(SX[s], SY[s], SZ[s], p, fc, support2_,
-                                                    chunk.fluid.data() + fUsed);
-                    fluidStart_[p] = static_cast<std::int64_t>(fUsed);
-                    fOffsets[p + 1] = nf;
-                    fUsed += nf;
+                    if (fluidToo) {
+                        reserveOut(chunk.fluid, fUsed + fc.count + lanes);
+                        const Index nf = testCandidates(SX[s], SY[s], SZ[s], p, fc, support2_,
+                                                        chunk.fluid.data() + fUsed);
+                        fluidStart_[p] = static_cast<std::int64_t>(fUsed);
+                        fOffsets[p + 1] = nf;
+                        fUsed += nf;
+                    }
                     if (withBoundary) {
                         reserveOut(chunk.boundary, bUsed + bc.count + lanes);
                         const Index nb = testCandidates(SX[s], SY[s], SZ[s], -1, bc, support2_,
@@ -413,10 +440,12 @@ void NeighbourSearch::buildLists() {
         },
         1);
 
-    for (Index i = 0; i < n; ++i) {
-        fOffsets[i + 1] += fOffsets[i];
+    if (fluidToo) {
+        for (Index i = 0; i < n; ++i) {
+            fOffsets[i + 1] += fOffsets[i];
+        }
+        fluidLists_.indices().resize(static_cast<std::size_t>(fOffsets[n]));
     }
-    fluidLists_.indices().resize(static_cast<std::size_t>(fOffsets[n]));
     if (withBoundary) {
         for (Index i = 0; i < n; ++i) {
             bOffsets[i + 1] += bOffsets[i];
@@ -436,8 +465,11 @@ void NeighbourSearch::buildLists() {
             if (first == last) {
                 return;
             }
-            std::memcpy(fOut + fOffsets[first], chunks_[k].fluid.data(),
-                        static_cast<std::size_t>(fOffsets[last] - fOffsets[first]) * sizeof(Index));
+            if (fluidToo) {
+                std::memcpy(
+                    fOut + fOffsets[first], chunks_[k].fluid.data(),
+                    static_cast<std::size_t>(fOffsets[last] - fOffsets[first]) * sizeof(Index));
+            }
             if (withBoundary) {
                 std::memcpy(
                     bOut + bOffsets[first], chunks_[k].boundary.data(),
@@ -448,8 +480,10 @@ void NeighbourSearch::buildLists() {
     }
     parallelForAtLeast(0, n, 1 << 14, [&](std::int64_t i) {
         const Chunk& chunk = chunks_[chunkOf_[i]];
-        copyIndices(fOut + fOffsets[i], chunk.fluid.data() + fluidStart_[i],
-                    fOffsets[i + 1] - fOffsets[i]);
+        if (fluidToo) {
+            copyIndices(fOut + fOffsets[i], chunk.fluid.data() + fluidStart_[i],
+                        fOffsets[i + 1] - fOffsets[i]);
+        }
         if (withBoundary) {
             copyIndices(bOut + bOffsets[i], chunk.boundary.data() + boundaryStart_[i],
                         bOffsets[i + 1] - bOffsets[i]);

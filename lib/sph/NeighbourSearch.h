@@ -125,6 +125,10 @@ public:
     bool update(ParticleSet& fluid, std::int64_t step = -1);
     /// The same for positions the search must not reorder (surface, foam, sampling).
     void update(const VectorField& positions);
+    /// After setBoundary() moved the walls, the fluid unmoved since the last update: the
+    /// boundary lists afresh over the fluid's grid and lists as they are (what a full
+    /// update would give, at the cost of the walls' pairs alone). Not counted in updates().
+    void refreshBoundary();
 
     /// The stored lists of the last update (empty unless storeLists): fluid neighbours of
     /// each fluid particle, and boundary neighbours (boundary indices) of each.
@@ -162,9 +166,10 @@ private:
     static constexpr int maxRanges = 27;
 
     void rebuild(const VectorField& positions, bool reorderNow, ParticleSet* set);
+    void findCellRanges(bool fluidToo);
     template <NeighbourScheme S>
-    void findCellRanges();
-    void buildLists();
+    void findCellRanges(bool fluidToo);
+    void buildLists(bool fluidToo = true);
 
     template <class F>
     static void call(F& f, Index j, Real dx, Real dy, Real dz, Real r2) {

@@ -307,6 +307,37 @@ TEST(NeighbourSearch, ListsDoNotDependOnTheThreadCount) {
     setThreadCount(threads);
 }
 
+TEST(NeighbourSearch, RefreshedBoundaryListsAreTheFullUpdates) {
+    // Walls moved under a fluid that stayed: the boundary-only refresh gives the lists of
+    // a full update, to the index, and leaves the fluid lists as they were.
+    const VectorField fluid = randomBox(12000, {-1, -1, -1}, {1, 1, 1}, 8);
+    const VectorField before = randomBox(6000, {-1.1, -1.1, -1.1}, {1.1, 1.1, 1.1}, 10);
+    VectorField after = before;
+    for (std::size_t b = 0; b < after.size(); ++b) {
+        after.set(b, after[b] + Vec3(Real(0.013), Real(-0.021), Real(0.004)));
+    }
+    for (NeighbourScheme s : schemes) {
+        NeighbourSearchSettings settings;
+        settings.scheme = s;
+        NeighbourSearch moved(Real(0.08), settings), fresh(Real(0.08), settings);
+        moved.setBoundary(before);
+        moved.update(fluid);
+        const auto fluidLists = moved.fluidNeighbours().indices();
+        const auto updates = moved.updates();
+        moved.setBoundary(after);
+        moved.refreshBoundary();
+        fresh.setBoundary(after);
+        fresh.update(fluid);
+        EXPECT_EQ(moved.boundaryNeighbours().offsets(), fresh.boundaryNeighbours().offsets())
+            << toString(s);
+        EXPECT_EQ(moved.boundaryNeighbours().indices(), fresh.boundaryNeighbours().indices())
+            << toString(s);
+        EXPECT_EQ(moved.fluidNeighbours().indices(), fluidLists) << toString(s);
+        EXPECT_EQ(moved.updates(), updates);  // not an update: the sort schedule stands
+        EXPECT_GT(moved.boundaryNeighbours().pairCount(), 1000) << toString(s);
+    }
+}
+
 TEST(NeighbourSearch, EmptyAndSingleSets) {
     for (NeighbourScheme s : schemes) {
         NeighbourSearchSettings settings;
