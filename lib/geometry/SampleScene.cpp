@@ -365,8 +365,9 @@ SampleResult SampleScene::sample(Log& log) const {
             sb.layers = b.layers;
             sb.motion = b.motion;
             sb.motionDict = b.motionDict;
-            // A rigid body's particles half a spacing inside its surface: the fluid keeps
-            // about a spacing from them, so the water it displaces is the body's own.
+            // A rigid body's particles half a spacing inside its surface: on its faces the
+            // water, standing off them, left it a layer too many to displace (a box of half
+            // the water's density floated with half its draught).
             const std::unique_ptr<Shape> inset =
                 b.motion.dynamic() ? b.shape->offset(-0.5 * s) : nullptr;
             sb.particles = sampleBoundary(inset ? *inset : *b.shape, o);
@@ -399,8 +400,7 @@ SampleResult SampleScene::sample(Log& log) const {
                 // surface rounds its edges off), on cells of an eighth of the spacing.
                 sb.solid = solidOfShape(bodyShape, s / 8);
                 log.info("boundaries/", b.name, ": rigid body of volume ", sb.solid->volume,
-                         " m^3, centre of mass (", sb.solid->centre.x(), " ", sb.solid->centre.y(),
-                         " ", sb.solid->centre.z(), ")");
+                         " m^3, centre of mass ", formatVector("%g", sb.solid->centre));
             }
             BoundingBox region;
             for (int c = 0; c < 8; ++c) {
