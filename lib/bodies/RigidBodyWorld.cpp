@@ -60,6 +60,11 @@ struct RigidBodyWorld::Impl {
     };
     std::vector<Body> bodies;
     std::vector<Static> statics;
+    struct Moving {
+        Static wall;
+        std::unique_ptr<btDefaultMotionState> motion;
+    };
+    std::vector<Moving> moving;
 };
 
 RigidBodyWorld::RigidBodyWorld(const Vec3d& gravity, double margin)
@@ -78,6 +83,9 @@ RigidBodyWorld::~RigidBodyWorld() {
     }
     for (auto& s : impl_->statics) {
         impl_->world.removeCollisionObject(s.object.get());
+    }
+    for (auto& m : impl_->moving) {
+        impl_->world.removeRigidBody(static_cast<btRigidBody*>(m.wall.object.get()));
     }
 }
 
@@ -107,8 +115,8 @@ std::size_t RigidBodyWorld::addBody(double mass,
         points.insert(points.end(), {local.x(), local.y(), local.z()});
     }
     btConvexHullComputer corners;
-    corners.compute(points.data(), 3 * int(sizeof(double)), int(hull.size()),
-                    btScalar(0), btScalar(0));
+    corners.compute(points.data(), 3 * int(sizeof(double)), int(hull.size()), btScalar(0),
+                    btScalar(0));
     b.shape = std::make_unique<btConvexHullShape>();
     for (int k = 0; k < corners.vertices.size(); ++k) {
         b.shape->addPoint(corners.vertices[k], false);
@@ -158,6 +166,44 @@ void RigidBodyWorld::addStatic(const std::vector<Vec3f>& vertices,
     s.object->setRestitution(0.1);
     impl_->world.addCollisionObject(s.object.get());
     impl_->statics.push_back(std::move(s));
+}
+
+std::size_t RigidBodyWorld::addMovingWall(const std::vector<Vec3f>& vertices,
+                                          const std::vector<std::array<int, 3>>& triangles) {
+    Impl::Moving m;
+    m.wall.mesh = std::make_unique<btTriangleMesh>();
+    for (const auto& t : triangles) {
+        m.wall.mesh->addTriangle(bt(Vec3d(vertices[t[0]].cast<double>())),
+                                 bt(Vec3d(vertices[t[1]].cast<double>())),
+                                 bt(Vec3d(vertices[t[2]].cast<double>())));
+    }
+    m.wall.shape = std::make_unique<btBvhTriangleMeshShape>(m.wall.mesh.get(), true);
+    m.wall.shape->setMargin(btScalar(impl_->margin));
+    // A kinematic body of no mass: Bullet moves it by its motion state, not by forces.
+    m.motion = std::make_unique<btDefaultMotionState>(btTransform::getIdentity());
+    btRigidBody::btRigidBodyConstructionInfo info(0, m.motion.get(), m.wall.shape.get());
+    info.m_friction = 0.5;
+    info.m_restitution = 0.1;
+    auto body = std::make_unique<btRigidBody>(info);
+    body->setCollisionFlags(body->getCollisionFlags() | btCollisionObject::CF_KINEMATIC_OBJECT);
+    body->setActivationState(DISABLE_DEACTIVATION);
+    impl_->world.addRigidBody(body.get());
+    m.wall.object = std::move(body);
+    impl_->moving.push_back(std::move(m));
+    return impl_->moving.size() - 1;
+}
+
+void RigidBodyWorld::setWallPose(std::size_t wall, const RigidPose& pose, bool jump) {
+    Impl::Moving& m = impl_->moving.at(wall);
+    btTransform t;
+    t.setOrigin(bt(pose.position));
+    t.setBasis(btBasis(pose.orientation.toRotationMatrix()));
+    m.motion->setWorldTransform(t);
+    if (jump) {
+        auto* body = static_cast<btRigidBody*>(m.wall.object.get());
+        body->setWorldTransform(t);
+        body->setInterpolationWorldTransform(t);
+    }
 }
 
 std::size_t RigidBodyWorld::size() const {

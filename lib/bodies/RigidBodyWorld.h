@@ -48,6 +48,14 @@ public:
     /// A static wall: a triangle mesh (world frame).
     void addStatic(const std::vector<Vec3f>& vertices,
                    const std::vector<std::array<int, 3>>& triangles);
+    /// A wall with a prescribed motion (a paddle, a hull): a triangle mesh in its body
+    /// frame that the bodies collide with where setWallPose() puts it; returns its index.
+    std::size_t addMovingWall(const std::vector<Vec3f>& vertices,
+                              const std::vector<std::array<int, 3>>& triangles);
+    /// Where a moving wall is at the end of the next step (Bullet takes its contact
+    /// velocity from the change of pose over the step); `jump`: there at once, at rest
+    /// (its start).
+    void setWallPose(std::size_t wall, const RigidPose& pose, bool jump = false);
 
     std::size_t size() const;
     double mass(std::size_t body) const;

@@ -23,10 +23,12 @@ RigidBodies::RigidBodies(const std::filesystem::path& boundaryDir,
     world_ = std::make_unique<bodies::RigidBodyWorld>(gravity, margin);
     for (std::size_t k = 0; k < names.size(); ++k) {
         const auto file = boundaryDir / (names[k] + ".ply");
-        if (motions[k].moving() && !motions[k].dynamic()) {
-            continue;  // a prescribed motion: the fluid's, not a contact partner (yet)
-        }
         const bodies::BodySurface surface = bodies::BodySurface::read(file);
+        if (motions[k].moving() && !motions[k].dynamic()) {
+            // A prescribed motion: its surface is in its body frame, placed each step.
+            walls_.push_back({k, world_->addMovingWall(surface.vertices, surface.triangles)});
+            continue;
+        }
         if (!motions[k].dynamic()) {
             world_->addStatic(surface.vertices, surface.triangles);
             continue;
@@ -47,7 +49,10 @@ RigidBodies::RigidBodies(const std::filesystem::path& boundaryDir,
     }
 }
 
-void RigidBodies::restore(const std::filesystem::path& timeDir, FluidSystem& system) {
+void RigidBodies::restore(const std::filesystem::path& timeDir, double t, FluidSystem& system) {
+    for (const auto& [boundary, wall] : walls_) {
+        world_->setWallPose(wall, motions_[boundary].pose(t), true);
+    }
     const auto file = timeDir / "uniform" / "rigidBodies";
     std::map<std::string, RigidBodyRecord> saved;
     if (std::filesystem::is_regular_file(file)) {
@@ -71,7 +76,10 @@ void RigidBodies::restore(const std::filesystem::path& timeDir, FluidSystem& sys
     }
 }
 
-void RigidBodies::step(FluidSystem& system, double dt) {
+void RigidBodies::step(FluidSystem& system, double t, double dt) {
+    for (const auto& [boundary, wall] : walls_) {
+        world_->setWallPose(wall, motions_[boundary].pose(t));
+    }
     std::vector<Vec3d> centres(motions_.size(), Vec3d::Zero());
     for (const Body& b : bodies_) {
         centres[b.boundary] = world_->state(b.world).centre;

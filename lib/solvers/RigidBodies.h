@@ -8,6 +8,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace spindrift::solvers {
@@ -37,10 +38,12 @@ public:
     bool empty() const { return bodies_.empty(); }
     /// Sets the bodies' state from `<timeDir>/uniform/rigidBodies` when there is one,
     /// else from their motions' start velocities, and hands their poses to `system`.
-    void restore(const std::filesystem::path& timeDir, FluidSystem& system);
-    /// After a fluid step of dt (s): the fluid's loads and gravity move the bodies, whose
-    /// new poses go to `system` (placeBoundaries() then moves their particles).
-    void step(FluidSystem& system, double dt);
+    /// The walls with a prescribed motion go to where they are at `t` (s), the start.
+    void restore(const std::filesystem::path& timeDir, double t, FluidSystem& system);
+    /// After a fluid step of dt (s) that ended at t (s): the fluid's loads and gravity move
+    /// the bodies, against the walls with a prescribed motion where they are at t, and
+    /// their new poses go to `system` (placeBoundaries() then moves their particles).
+    void step(FluidSystem& system, double t, double dt);
     void write(const std::filesystem::path& file) const;
     std::vector<std::string> describe() const;
 
@@ -56,6 +59,8 @@ private:
     std::unique_ptr<bodies::RigidBodyWorld> world_;
     std::vector<Body> bodies_;
     std::vector<Motion> motions_;
+    /// Walls with a prescribed motion: (boundary index, index among the world's walls).
+    std::vector<std::pair<std::size_t, std::size_t>> walls_;
 };
 
 }  // namespace spindrift::solvers

@@ -305,7 +305,7 @@ void Simulation::readCase(const models::FluidModelRegistry* models) {
                             "their particles moves them), found penalty");
         }
         if (!rigid_->empty()) {
-            rigid_->restore(case_.path(startName_), *system_);
+            rigid_->restore(case_.path(startName_), control_.value(), *system_);
         }
     }
     if (!sources_.empty()) {
@@ -539,7 +539,7 @@ int Simulation::run() {
         control_.advance(dt);
         if (!rigid_->empty()) {
             auto bodiesTimer = log_.timer("rigidBodies");
-            rigid_->step(s, dt);
+            rigid_->step(s, control_.value(), dt);
         }
         s.placeBoundaries(control_.value());
 

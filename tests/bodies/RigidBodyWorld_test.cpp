@@ -133,5 +133,34 @@ TEST(RigidBodyWorld, BodiesStackOnEachOther) {
     EXPECT_NEAR(world.state(b).centre.z(), 0.05, 1e-3);
 }
 
+TEST(RigidBodyWorld, MovingWallPushesABody) {
+    // A paddle (a wall with a prescribed motion) moving at 0.5 m/s along x meets a crate
+    // resting 5 cm ahead of it on the floor and pushes it: after 1 s the paddle's face has
+    // moved from 0 to 0.5 m and the crate's back face stays at it (a kinematic contact).
+    RigidBodyWorld world(g, 1e-3);
+    const Mesh floor({-1, -0.1f, -1}, {2, 0, 1});
+    world.addStatic(floor.vertices, floor.triangles);
+    const Mesh paddle({-0.05f, 0, -0.2f}, {0, 0.2f, 0.2f});  // body frame: face at x = 0
+    const auto wall = world.addMovingWall(paddle.vertices, paddle.triangles);
+    RigidPose at;
+    world.setWallPose(wall, at, true);
+    const Mesh crate({0.05f, 0, -0.05f}, {0.15f, 0.1f, 0.05f});
+    const auto body = world.addBody(
+        0.5, SolidProperties::ofSurface(crate.vertices, crate.triangles), crate.vertices);
+    const double dt = 1e-3;
+    for (int k = 1; k <= 1000; ++k) {
+        at.position = Vec3d(0.5 * k * dt, 0, 0);
+        at.linearVelocity = Vec3d(0.5, 0, 0);
+        world.setWallPose(wall, at);
+        world.step(dt);
+    }
+    const BodyState s = world.state(body);
+    // Its back face (centre - 0.05) at the paddle's face (0.5); friction on the floor keeps
+    // it from running ahead.
+    EXPECT_NEAR(s.centre.x() - 0.05, 0.5, 5e-3) << s.centre.transpose();
+    EXPECT_NEAR(s.velocity.x(), 0.5, 0.05);
+    EXPECT_NEAR(s.centre.y(), 0.05, 1e-3);  // still on the floor
+}
+
 }  // namespace
 }  // namespace spindrift::bodies
