@@ -42,8 +42,31 @@ DivergenceFreeSolver::DivergenceFreeSolver(const Dictionary& d, const FluidSyste
     settings_.warmStart = d.getOrDefault<bool>("warmStart", true);
 }
 
+void DivergenceFreeSolver::markNearMovingWalls(const FluidSystem& system, bool reset) {
+    const PairView pv = system.pairs();
+    const std::int64_t n = system.size();
+    nearMoving_.resize(static_cast<std::size_t>(n));
+    if (reset) {
+        std::fill(nearMoving_.begin(), nearMoving_.end(), 0);
+    }
+    if (!pv.walls) {
+        return;
+    }
+    const Index* body = system.boundary().label("body").data();
+    const std::vector<Motion>& motions = system.bodyMotions();
+    std::vector<unsigned char> moving(motions.size());
+    for (std::size_t b = 0; b < motions.size(); ++b) {
+        moving[b] = motions[b].moving();
+    }
+    parallelFor(0, n, [&](std::int64_t i) {
+        unsigned char near = 0;
+        pv.forWalls(i, [&](const NeighbourPair& ib) { near |= moving[body[ib.j]]; });
+        nearMoving_[i] |= near;
+    });
+}
+
 template <class K>
-void DivergenceFreeSolver::prepare(const K& k, FluidSystem& system) {
+void DivergenceFreeSolver::prepare(const K& k, FluidSystem& system, const unsigned char* only) {
     auto& fluid = system.fluid();
     const PairView pv = system.pairs();
     Real* rho = fluid.scalar("rho").data();
@@ -60,6 +83,9 @@ void DivergenceFreeSolver::prepare(const K& k, FluidSystem& system) {
     kappaSum_.resize(n);
     excess_.resize(n);
     parallelFor(0, system.size(), [&](std::int64_t i) {
+        if (only && !only[i]) {
+            return;  // nothing it sums has changed since the last prepare
+        }
         const Real ui = pv.UX[i], vi = pv.UY[i], wi = pv.UZ[i];
         CachedPairGradients::Sums sums;
         Real w = w0;   // sum_j W_ij, j = i included
@@ -248,9 +274,14 @@ PressureStats DivergenceFreeSolver::step(FluidSystem& system, Real dt) {
         stats.neighbourSearchTime += system.refreshNeighbours();
         std::visit([&](const auto& k) { prepare(k, system); }, system.kernel());
     } else if (system.hasMovingBoundaries()) {
-        // Only the walls moved since those lists (the bodies step after the fluid).
+        // Only the walls moved since those lists (the bodies step after the fluid): their
+        // pairs afresh, and the densities and factors of the particles near a moving wall,
+        // before or after it moved; the others' sums are as the last prepare left them
+        // (their densityRates come afresh in the density solve).
+        markNearMovingWalls(system, true);
         stats.neighbourSearchTime += system.refreshWallNeighbours();
-        std::visit([&](const auto& k) { prepare(k, system); }, system.kernel());
+        markNearMovingWalls(system, false);
+        std::visit([&](const auto& k) { prepare(k, system, nearMoving_.data()); }, system.kernel());
     } else if (preparedUpdate_ != system.search().updates()) {
         std::visit([&](const auto& k) { prepare(k, system); }, system.kernel());
     }

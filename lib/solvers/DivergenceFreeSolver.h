@@ -100,7 +100,10 @@ public:
 
 private:
     template <class K>
-    void prepare(const K& k, FluidSystem& system);
+    void prepare(const K& k, FluidSystem& system, const unsigned char* only = nullptr);
+    /// nearMoving_[i] |= whether fluid particle i has a neighbour on a moving wall in the
+    /// current lists (all of them false first when `reset`).
+    void markNearMovingWalls(const FluidSystem& system, bool reset);
     template <bool Predicted>
     void densityRates(const FluidSystem& system, Real dt);
     template <bool Predicted>
@@ -116,13 +119,14 @@ private:
     int divergenceIterations_ = 0;
     double divergenceError_ = 0;
 
-    CachedPairGradients gradients_;  ///< of the current positions
-    std::vector<Real> wallRate_;     ///< sum_b psi_b v_b . grad W_ib, kg/m^3/s
-    std::vector<Real> alpha_;        ///< rho_i over the sums of eq. (12), m^5/kg
-    std::vector<Real> rate_;         ///< D rho / Dt of the current velocities, kg/m^3/s
-    std::vector<Real> q_;            ///< kappa_i / rho_i of the current correction
-    std::vector<Real> kappaSum_;     ///< summed kappa of the current solve
-    std::vector<Real> excess_;       ///< per particle error, kg/m^3 (or kg/m^3/s)
+    CachedPairGradients gradients_;          ///< of the current positions
+    std::vector<unsigned char> nearMoving_;  ///< near a moving wall, before or after it moved
+    std::vector<Real> wallRate_;             ///< sum_b psi_b v_b . grad W_ib, kg/m^3/s
+    std::vector<Real> alpha_;                ///< rho_i over the sums of eq. (12), m^5/kg
+    std::vector<Real> rate_;                 ///< D rho / Dt of the current velocities, kg/m^3/s
+    std::vector<Real> q_;                    ///< kappa_i / rho_i of the current correction
+    std::vector<Real> kappaSum_;             ///< summed kappa of the current solve
+    std::vector<Real> excess_;               ///< per particle error, kg/m^3 (or kg/m^3/s)
 };
 
 }  // namespace spindrift::solvers
