@@ -17,6 +17,11 @@ struct BodySurface {
 
     /// Throws spindrift::Error naming the file when it is missing or holds no triangles.
     static BodySurface read(const std::filesystem::path& file);
+    /// A wall's surface for contact: the zero level of its distance grid `vdb` meshed with
+    /// flat regions merged (a tank's floor a few large triangles rather than thousands,
+    /// each of which a resting body's contact clips against), else the surface `ply`.
+    static BodySurface forContact(const std::filesystem::path& vdb,
+                                  const std::filesystem::path& ply);
 };
 
 }  // namespace spindrift::bodies

@@ -23,14 +23,16 @@ RigidBodies::RigidBodies(const std::filesystem::path& boundaryDir,
     world_ = std::make_unique<bodies::RigidBodyWorld>(gravity, margin);
     for (std::size_t k = 0; k < names.size(); ++k) {
         const auto file = boundaryDir / (names[k] + ".ply");
+        if (!motions[k].moving()) {
+            const bodies::BodySurface wall =
+                bodies::BodySurface::forContact(boundaryDir / (names[k] + ".vdb"), file);
+            world_->addStatic(wall.vertices, wall.triangles);
+            continue;
+        }
         const bodies::BodySurface surface = bodies::BodySurface::read(file);
         if (motions[k].moving() && !motions[k].dynamic()) {
             // A prescribed motion: its surface is in its body frame, placed each step.
             walls_.push_back({k, world_->addMovingWall(surface.vertices, surface.triangles)});
-            continue;
-        }
-        if (!motions[k].dynamic()) {
-            world_->addStatic(surface.vertices, surface.triangles);
             continue;
         }
         const SolidProperties solid =
