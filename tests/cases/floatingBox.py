@@ -152,7 +152,8 @@ def main():
               "every crate stands out of the water at 1 s (tops %s cm, water %.1f cm)"
               % (", ".join("%.1f" % (100 * tops[n]) for n in CRATES), 100 * level))
         # On the floor: its hull's facets sit up to 0.6 mm inside the sphere (measured
-        # centre 1.87-1.96 cm from 1 s in the whole tutorial).
+        # centre 1.87-1.96 cm from 1 s in the whole tutorial, 1.91-1.92 with the merged
+        # contact mesh).
         ball = r["ball"]["centreOfMass"][1]
         check(abs(ball - RADIUS) < 0.25 * SPACING,
               "the ball of 1500 kg/m^3 lies on the floor (centre %.2f cm up)" % (100 * ball))
