@@ -80,6 +80,8 @@ WhitewaterSimulation::WhitewaterSimulation(const Case& run, Log& log, std::vecto
     for (const Instant& t : times) {
         if (fs::exists(run.setPath(t, "fluid") / "positions")) {
             times_.push_back(t);
+        } else if (fs::is_directory(run.setPath(t, "fluid")) || !fs::exists(run.timePath(t))) {
+            ++vanished_;  // listed, then removed (a running sphSolve's purgeWrite)
         }
     }
     readInputs();
@@ -135,7 +137,11 @@ void WhitewaterSimulation::readInputs() {
     }
     kernel_ = kernel;
 
-    if (times_.size() < 2) {
+    if (times_.size() < 2 && times_.size() + vanished_ >= 2) {
+        // There were two: the times vanished under us, as they may while a solver runs.
+        log_.warning("only ", times_.size(), " of the ", times_.size() + vanished_,
+                     " fluid times listed are still there (removed since): nothing to do");
+    } else if (times_.size() < 2) {
         throw Error(case_.root().string() +
                     ": expected at least two fluid time folders "
                     "(<t>/fluid/positions) among the selected times, found " +
@@ -148,6 +154,9 @@ WhitewaterStats WhitewaterSimulation::run() {
     const FoamSettings& s = settings_;
     WhitewaterStats stats;
     stats.threads = threadCount();
+    if (times_.size() < 2) {
+        return stats;  // the times vanished (see readInputs)
+    }
 
     log_.info("Gravity  : (", gravity_.x(), " ", gravity_.y(), " ", gravity_.z(), ") m/s^2");
     log_.info("Particle : spacing ", spacing_, " m, mass ", mass_, " kg, support ",

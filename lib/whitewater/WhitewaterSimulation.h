@@ -80,6 +80,7 @@ private:
     const Case& case_;
     Log& log_;
     std::vector<Instant> times_;
+    std::size_t vanished_ = 0;  ///< times listed that were gone when looked at
     FoamSettings settings_;
     Real spacing_ = 0;
     Real mass_ = 0;
