@@ -44,6 +44,14 @@ def run_allrun(case, bin_dir, source):
     return p.returncode == 0, detail
 
 
+def run_app(bin_dir, app, case, *args):
+    """One application of `bin_dir` on `case`, one thread (ctest runs tests side by side):
+    the finished process, its output captured."""
+    env = dict(os.environ, OMP_NUM_THREADS="1")
+    return subprocess.run([os.path.join(bin_dir, app), "-case", case] + list(args), env=env,
+                          capture_output=True, text=True)
+
+
 def time_folders(case):
     """The names of the case's time folders, in time order."""
     return sorted((t for t in os.listdir(case) if re.fullmatch(r"[0-9.e+-]+", t)), key=float)

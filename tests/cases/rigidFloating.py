@@ -19,12 +19,12 @@ import os
 import re
 import shutil
 import statistics
-import subprocess
 import sys
 import tempfile
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from caseFiles import copy_tutorial, field_values, set_entry, time_folders  # noqa: E402
+from caseFiles import (copy_tutorial, field_values, run_app, set_entry,  # noqa: E402
+                       time_folders)
 from checklist import Checklist  # noqa: E402
 
 BIN, SOURCE = os.path.abspath(sys.argv[1]), os.path.abspath(sys.argv[2])
@@ -84,10 +84,8 @@ def main():
             f.write(text)
         set_entry(os.path.join(case, "system", "controlDict"), "endTime", "0.8")
         set_entry(os.path.join(case, "system", "controlDict"), "writeInterval", "0.05")
-        env = dict(os.environ, OMP_NUM_THREADS="1")
         for app in ("sphSample", "sphSolve"):
-            p = subprocess.run([os.path.join(BIN, app), "-case", case], env=env,
-                               capture_output=True, text=True)
+            p = run_app(BIN, app, case)
             if not check(p.returncode == 0, app + " runs", p.stdout[-3000:] + p.stderr[-2000:]):
                 return check.summary()
         draughts = {name: [] for name in CRATES}

@@ -14,13 +14,12 @@ usage: rigidMomentum.py <bin dir> <source dir>
 import os
 import re
 import shutil
-import subprocess
 import sys
 import tempfile
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from caseFiles import (copy_tutorial, edit_once, field_values, set_entry,  # noqa: E402
-                       time_folders)
+from caseFiles import (copy_tutorial, edit_once, field_values, run_app,  # noqa: E402
+                       set_entry, time_folders)
 from checklist import Checklist  # noqa: E402
 
 BIN, SOURCE = os.path.abspath(sys.argv[1]), os.path.abspath(sys.argv[2])
@@ -95,10 +94,8 @@ def main():
                   "viscosity   0.01;")
         set_entry(os.path.join(case, "system", "controlDict"), "endTime", "0.3")
         set_entry(os.path.join(case, "system", "controlDict"), "writeInterval", "0.02")
-        env = dict(os.environ, OMP_NUM_THREADS="1")
         for app in ("sphSample", "sphSolve"):
-            p = subprocess.run([os.path.join(BIN, app), "-case", case], env=env,
-                               capture_output=True, text=True)
+            p = run_app(BIN, app, case)
             if not check(p.returncode == 0, app + " runs", p.stdout[-3000:] + p.stderr[-2000:]):
                 return check.summary()
         times = time_folders(case)[1:]
@@ -118,8 +115,7 @@ def main():
         for t in times:
             if float(t) > 0.2:
                 shutil.rmtree(os.path.join(case, t))
-        p = subprocess.run([os.path.join(BIN, "sphSolve"), "-case", case], env=env,
-                           capture_output=True, text=True)
+        p = run_app(BIN, "sphSolve", case)
         again = written("0.3") if p.returncode == 0 else {}
         check(first == again, "a restart from 0.2 s writes 0.3 s to the byte",
               p.stdout[-1500:] + p.stderr[-1500:] +
@@ -136,8 +132,7 @@ def main():
                     if solver == "SESPH" else ""), text, count=1))
             for t in time_folders(case)[1:]:
                 shutil.rmtree(os.path.join(case, t))
-            p = subprocess.run([os.path.join(BIN, "sphSolve"), "-case", case], env=env,
-                               capture_output=True, text=True)
+            p = run_app(BIN, "sphSolve", case)
             if not check(p.returncode == 0, solver + " runs the throw", p.stderr[-1500:]):
                 continue
             worst, share, inside = momentum_error(case)
@@ -151,8 +146,7 @@ def main():
         # back: refused, naming the entry.
         edit_once(os.path.join(case, "system", "sphSchemes"), r"type        akinci2012;",
                   "type        penalty;")
-        p = subprocess.run([os.path.join(BIN, "sphSolve"), "-case", case], env=env,
-                           capture_output=True, text=True)
+        p = run_app(BIN, "sphSolve", case)
         check(p.returncode != 0 and "sphSchemes" in p.stderr and "boundary/type: expected "
               "akinci2012 for rigid bodies" in p.stderr and "found penalty" in p.stderr,
               "penalty walls with a rigid body are refused, naming the entry", p.stderr[-800:])
