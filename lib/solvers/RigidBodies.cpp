@@ -4,6 +4,8 @@
 #include "core/FormatNumber.h"
 #include "core/RigidBodyRecord.h"
 
+#include <algorithm>
+
 namespace spindrift::solvers {
 
 RigidBodies::RigidBodies(const std::filesystem::path& boundaryDir,
@@ -13,11 +15,7 @@ RigidBodies::RigidBodies(const std::filesystem::path& boundaryDir,
                          const Vec3d& gravity,
                          double margin)
     : motions_(motions) {
-    bool any = false;
-    for (const Motion& m : motions) {
-        any = any || m.dynamic();
-    }
-    if (!any) {
+    if (std::none_of(motions.begin(), motions.end(), [](const Motion& m) { return m.dynamic(); })) {
         return;
     }
     world_ = std::make_unique<bodies::RigidBodyWorld>(gravity, margin);
@@ -30,7 +28,7 @@ RigidBodies::RigidBodies(const std::filesystem::path& boundaryDir,
             continue;
         }
         const bodies::BodySurface surface = bodies::BodySurface::read(file);
-        if (motions[k].moving() && !motions[k].dynamic()) {
+        if (!motions[k].dynamic()) {
             // A prescribed motion: its surface is in its body frame, placed each step.
             walls_.push_back({k, world_->addMovingWall(surface.vertices, surface.triangles)});
             continue;

@@ -297,14 +297,14 @@ void Simulation::readCase(const models::FluidModelRegistry* models) {
         }
         rigid_ = std::make_unique<RigidBodies>(case_.path("constant/boundary"), bodyNames_,
                                                system_->bodyMotions(), solids, g, 0.1 * spacing);
-        if (!rigid_->empty() && !system_->boundaryCoupled()) {
-            // The penalty walls' push is not a pressure the body could take back.
-            const Dictionary* b = schemes.findDict("boundary");
-            throw Error::at(b ? b->location("type") : schemes.location(), "boundary/type",
-                            "expected akinci2012 for rigid bodies (the fluid's pressure on "
-                            "their particles moves them), found penalty");
-        }
         if (!rigid_->empty()) {
+            if (!system_->boundaryCoupled()) {
+                // The penalty walls' push is not a pressure the body could take back.
+                const Dictionary* b = schemes.findDict("boundary");
+                throw Error::at(b ? b->location("type") : schemes.location(), "boundary/type",
+                                "expected akinci2012 for rigid bodies (the fluid's pressure on "
+                                "their particles moves them), found penalty");
+            }
             rigid_->restore(case_.path(startName_), control_.value(), *system_);
         }
     }

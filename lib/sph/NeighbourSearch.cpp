@@ -341,13 +341,14 @@ void NeighbourSearch::findCellRanges(bool fluidToo) {
         for (Index c = static_cast<Index>(b * block); c < end; ++c) {
             const CellCoord cc = fluid_.cellCoord(c);
             SlotRange* out = fluidRanges_.data() + std::size_t(c) * maxRanges;
-            if (!fluidToo) {
-                // the fluid's ranges stand
-            } else if constexpr (S == NeighbourScheme::compactHashing) {
-                fluidRangeCount_[c] =
-                    static_cast<std::uint8_t>(fluid_.rangesAroundMemo(cc, out, memo));
-            } else {
-                fluidRangeCount_[c] = static_cast<std::uint8_t>(fluid_.rangesAround<S>(cc, out));
+            if (fluidToo) {  // else the fluid's ranges stand
+                if constexpr (S == NeighbourScheme::compactHashing) {
+                    fluidRangeCount_[c] =
+                        static_cast<std::uint8_t>(fluid_.rangesAroundMemo(cc, out, memo));
+                } else {
+                    fluidRangeCount_[c] =
+                        static_cast<std::uint8_t>(fluid_.rangesAround<S>(cc, out));
+                }
             }
             if (withBoundary && boundary_.nearUsed(cc)) {
                 boundaryRangeCount_[c] = static_cast<std::uint8_t>(boundary_.rangesAround<S>(

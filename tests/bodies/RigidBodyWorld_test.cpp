@@ -27,8 +27,9 @@ TEST(RigidBodyWorld, FreeFallFollowsGravity) {
         world.step(dt);
     }
     const BodyState s = world.state(body);
-    EXPECT_NEAR(s.velocity.y(), -9.81 * n * dt, 1e-4);  // single-precision Bullet
-    EXPECT_NEAR(s.centre.y(), 1.05 - 9.81 * dt * dt * n * (n + 1) / 2, 1e-4);
+    // Single-precision Bullet: measured 4.3e-6 m/s and 4.4e-7 m off after 200 steps.
+    EXPECT_NEAR(s.velocity.y(), -9.81 * n * dt, 1e-4);
+    EXPECT_NEAR(s.centre.y(), 1.05 - 9.81 * dt * dt * n * (n + 1) / 2, 1e-5);
     EXPECT_NEAR(world.mass(body), 0.5, 1e-12);
 }
 
@@ -42,6 +43,7 @@ TEST(RigidBodyWorld, LoadBalancingGravityHoldsTheBody) {
         world.applyLoad(body, Vec3d(0, 0.5 * 9.81, 0), Vec3d::Zero());
         world.step(1e-3);
     }
+    // Float rounding only: measured 1.3e-9 m after 100 steps.
     EXPECT_NEAR((world.state(body).centre - Vec3d(0.05, 0.05, 0.05)).norm(), 0, 1e-6);
 }
 
@@ -156,10 +158,12 @@ TEST(RigidBodyWorld, MovingWallPushesABody) {
     }
     const BodyState s = world.state(body);
     // Its back face (centre - 0.05) at the paddle's face (0.5); friction on the floor keeps
-    // it from running ahead.
-    EXPECT_NEAR(s.centre.x() - 0.05, 0.5, 5e-3) << s.centre.transpose();
-    EXPECT_NEAR(s.velocity.x(), 0.5, 0.05);
-    EXPECT_NEAR(s.centre.y(), 0.05, 1e-3);  // still on the floor
+    // it from running ahead. Measured 0.5 mm behind (one step of the paddle's travel: the
+    // contact acts on the pose of the step before), 1.5e-5 m/s slow, 2.7e-6 m above the
+    // floor.
+    EXPECT_NEAR(s.centre.x() - 0.05, 0.5, 1e-3) << s.centre.transpose();
+    EXPECT_NEAR(s.velocity.x(), 0.5, 1e-3);
+    EXPECT_NEAR(s.centre.y(), 0.05, 1e-4);  // still on the floor
 }
 
 }  // namespace

@@ -5,6 +5,7 @@ import math
 import os
 import re
 import shutil
+import statistics
 import struct
 import subprocess
 import sys
@@ -50,6 +51,35 @@ def run_app(bin_dir, app, case, *args):
     env = dict(os.environ, OMP_NUM_THREADS="1")
     return subprocess.run([os.path.join(bin_dir, app), "-case", case] + list(args), env=env,
                           capture_output=True, text=True)
+
+
+def read_rigid_bodies(time_dir):
+    """<time>/uniform/rigidBodies: {body: {entry: a number or a list of numbers}} (mass,
+    centreOfMass, position, orientation (w x y z), velocity, angularVelocity, fluidForce,
+    fluidTorque), as core/RigidBodyRecord writes it."""
+    text = open(os.path.join(time_dir, "uniform", "rigidBodies")).read()
+    out = {}
+    for name, block in re.findall(r"(\w+)\s*\{([^}]*)\}", text):
+        if name == "FoamFile":
+            continue
+        entries = {}
+        for key, value in re.findall(r"(\w+)\s+([^;]+);", block):
+            numbers = [float(v) for v in value.strip("() ").split()]
+            entries[key] = numbers if value.strip().startswith("(") else numbers[0]
+        out[name] = entries
+    return out
+
+
+def water_level(positions, spacing, keep):
+    """The water level from the top particles: the median over columns one spacing wide
+    (along x) of each column's highest particle, plus half a spacing; only particles for
+    which keep(p) holds (away from bodies) count."""
+    columns = {}
+    for p in positions:
+        if keep(p):
+            k = round(p[0] / spacing)
+            columns[k] = max(columns.get(k, -1e30), p[1])
+    return statistics.median(columns.values()) + spacing / 2
 
 
 def time_folders(case):

@@ -17,8 +17,8 @@ import sys
 import tempfile
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from caseFiles import (copy_tutorial, field_values, run_allrun, set_entry,  # noqa: E402
-                       time_folders)
+from caseFiles import (copy_tutorial, field_values, read_rigid_bodies,  # noqa: E402
+                       run_allrun, set_entry, time_folders, water_level)
 from checklist import Checklist  # noqa: E402
 
 BIN, SOURCE = os.path.abspath(sys.argv[1]), os.path.abspath(sys.argv[2])
@@ -36,18 +36,6 @@ def rotate(q, v):
     tx, ty, tz = 2 * (y * v[2] - z * v[1]), 2 * (z * v[0] - x * v[2]), 2 * (x * v[1] - y * v[0])
     return (v[0] + w * tx + y * tz - z * ty, v[1] + w * ty + z * tx - x * tz,
             v[2] + w * tz + x * ty - y * tx)
-
-
-def records(time_dir):
-    text = open(os.path.join(time_dir, "uniform", "rigidBodies")).read()
-    out = {}
-    for name, body in re.findall(r"(\w+)\s*\{([^}]*)\}", text):
-        if name == "FoamFile":
-            continue
-        out[name] = {k: [float(v) for v in re.search(r"\b%s\s+\(([^)]*)\)" % k, body)
-                         .group(1).split()]
-                     for k in ("position", "orientation", "centreOfMass")}
-    return out
 
 
 def to_start_frame(r, p):
@@ -101,7 +89,7 @@ def main():
         buckets = {name: bucketed(start[name]) for name in start}
         bottoms = {name: [] for name in CRATES}
         for t in times:
-            r = records(os.path.join(case, t))
+            r = read_rigid_bodies(os.path.join(case, t))
             check(sorted(r) == sorted(list(CRATES) + ["ball"]),
                   "t = %s: uniform/rigidBodies holds every body" % t, str(sorted(r)))
             # The particles as the solver reorders them: each, taken back to the start frame,
@@ -136,13 +124,9 @@ def main():
                     bottoms[name].append(min(r[name]["position"][1] + c[1] for c in corners))
             last = (r, water)
         r, water = last
-        # The water's level away from the bodies, from the top particles.
-        columns = {}
-        for p in water:
-            if all(abs(p[0] - r[n]["centreOfMass"][0]) > 0.1 for n in r):
-                k = round(p[0] / SPACING)
-                columns[k] = max(columns.get(k, -1), p[1])
-        level = statistics.median(columns.values()) + SPACING / 2
+        # The water's level away from the bodies.
+        level = water_level(water, SPACING,
+                            lambda p: all(abs(p[0] - r[n]["centreOfMass"][0]) > 0.1 for n in r))
         mean = {name: statistics.mean(bottoms[name]) for name in CRATES}
         check(mean["crate250"] > mean["crate500"] > mean["crate750"] > 0.01,
               "the crates float in the order of their densities, clear of the floor (bottoms "

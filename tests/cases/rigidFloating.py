@@ -23,8 +23,8 @@ import sys
 import tempfile
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from caseFiles import (copy_tutorial, field_values, run_app, set_entry,  # noqa: E402
-                       time_folders)
+from caseFiles import (copy_tutorial, field_values, read_rigid_bodies,  # noqa: E402
+                       run_app, set_entry, time_folders, water_level)
 from checklist import Checklist  # noqa: E402
 
 BIN, SOURCE = os.path.abspath(sys.argv[1]), os.path.abspath(sys.argv[2])
@@ -60,16 +60,6 @@ BOUNDARIES = """boundaries
 """
 
 
-def centres(time_dir):
-    text = open(os.path.join(time_dir, "uniform", "rigidBodies")).read()
-    out = {}
-    for name in CRATES:
-        block = re.search(r"\b%s\s*\{([^}]*)\}" % name, text).group(1)
-        out[name] = [float(v) for v in
-                     re.search(r"centreOfMass\s+\(([^)]*)\)", block).group(1).split()]
-    return out
-
-
 def main():
     work = tempfile.mkdtemp(prefix="rigidFloating.")
     case = os.path.join(work, "crates")
@@ -91,7 +81,7 @@ def main():
         draughts = {name: [] for name in CRATES}
         gaps = []
         for t in time_folders(case)[1:]:
-            c = centres(os.path.join(case, t))
+            c = {n: r["centreOfMass"] for n, r in read_rigid_bodies(os.path.join(case, t)).items()}
             x = field_values(os.path.join(case, t, "fluid", "positions"))
             for name in CRATES:
                 hx, hy = 0.1, HEIGHT / 2
@@ -101,12 +91,8 @@ def main():
                 check(inside == 0, "t = %s: no water inside %s (%d)" % (t, name, inside))
             if float(t) < 0.3:
                 continue  # the water settles off sphSample's lattice first
-            columns = {}
-            for q in x:
-                if all(abs(q[0] - c[n][0]) > 0.11 for n in CRATES):
-                    k = round(q[0] / SPACING)
-                    columns[k] = max(columns.get(k, -1), q[1])
-            level = statistics.median(columns.values()) + SPACING / 2
+            level = water_level(x, SPACING,
+                                lambda q: all(abs(q[0] - c[n][0]) > 0.11 for n in CRATES))
             for name in CRATES:
                 draughts[name].append(level - (c[name][1] - HEIGHT / 2))
             gaps.append(c["light"][1] - c["heavy"][1])

@@ -18,8 +18,8 @@ import sys
 import tempfile
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from caseFiles import (copy_tutorial, edit_once, field_values, run_app,  # noqa: E402
-                       set_entry, time_folders)
+from caseFiles import (copy_tutorial, edit_once, field_values,  # noqa: E402
+                       read_rigid_bodies, run_app, set_entry, time_folders)
 from checklist import Checklist  # noqa: E402
 
 BIN, SOURCE = os.path.abspath(sys.argv[1]), os.path.abspath(sys.argv[2])
@@ -49,15 +49,6 @@ boundaries
 """
 
 
-def body(time_dir):
-    text = open(os.path.join(time_dir, "uniform", "rigidBodies")).read()
-
-    def vec(key):
-        return [float(v) for v in re.search(r"\b%s\s+\(([^)]*)\)" % key, text).group(1).split()]
-    mass = float(re.search(r"\bmass\s+([0-9.e+-]+)", text).group(1))
-    return mass, vec("velocity"), vec("centreOfMass")
-
-
 def momentum_error(case):
     """The worst relative change of fluid + crate momentum over the written times, the
     fluid's share of it at the last, and the fluid particles found inside the crate."""
@@ -69,7 +60,8 @@ def momentum_error(case):
     for t in time_folders(case)[1:]:
         U = field_values(os.path.join(case, t, "fluid", "U"))
         fluid = [m * sum(u[k] for u in U) for k in range(3)]
-        mass, v, centre = body(os.path.join(case, t))
+        crate = read_rigid_bodies(os.path.join(case, t))["crate"]
+        mass, v, centre = crate["mass"], crate["velocity"], crate["centreOfMass"]
         if p0 is None:
             p0 = mass * SPEED  # 0.032 kg m/s: 0.064 kg at 0.5 m/s
         total = [fluid[k] + mass * v[k] for k in range(3)]
